@@ -1,0 +1,11 @@
+//! Scene configuration exactly as users write it (TOML). These types only mirror the file:
+//! validation and derived quantities live in `scene`. Unknown fields are rejected
+//! everywhere (`deny_unknown_fields`), and any scalar can be overridden by its dotted path
+//! (`overrides`).
+
+pub mod load;
+pub mod overrides;
+pub mod types;
+
+pub use load::{load_config, LoadedConfig};
+pub use types::*;

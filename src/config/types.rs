@@ -1,0 +1,365 @@
+//! Serde types of the scene file. Named objects are tables keyed by their name
+//! (`[body.cap]`, `[source.die]`), so a dotted path names every scalar.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// What the scene should show (free text, copied into summary.json).
+    #[serde(default)]
+    pub description: Option<String>,
+    #[serde(default)]
+    pub run: RunConfig,
+    #[serde(default)]
+    pub grid: Option<GridConfig>,
+    #[serde(default)]
+    pub world: WorldConfig,
+    pub source: BTreeMap<String, SourceConfig>,
+    #[serde(default)]
+    pub body: BTreeMap<String, BodyConfig>,
+    #[serde(default)]
+    pub surface: BTreeMap<String, SurfaceConfig>,
+    #[serde(default)]
+    pub detector: BTreeMap<String, DetectorConfig>,
+    #[serde(default)]
+    pub colour: Option<ColourConfig>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    #[serde(default = "default_photons")]
+    pub photons: u64,
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    #[serde(default)]
+    pub estimator: Estimator,
+    /// Interaction events (collisions and surface hits) after which a path is cut and its
+    /// weight counted as `lost_w`.
+    #[serde(default = "default_max_bounces")]
+    pub max_bounces: u32,
+    /// Russian roulette starts below this fraction of a packet's initial weight.
+    #[serde(default = "default_roulette_weight")]
+    pub roulette_weight: f64,
+    /// Survival probability of the roulette.
+    #[serde(default = "default_roulette_survival")]
+    pub roulette_survival: f64,
+    /// Photons per batch (fixed: it is part of what makes a run reproducible).
+    #[serde(default = "default_batch_size")]
+    pub batch_size: u32,
+}
+
+fn default_photons() -> u64 {
+    200_000
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_max_bounces() -> u32 {
+    100_000
+}
+fn default_roulette_weight() -> f64 {
+    1e-3
+}
+fn default_roulette_survival() -> f64 {
+    0.1
+}
+fn default_batch_size() -> u32 {
+    1024
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            photons: default_photons(),
+            seed: default_seed(),
+            estimator: Estimator::default(),
+            max_bounces: default_max_bounces(),
+            roulette_weight: default_roulette_weight(),
+            roulette_survival: default_roulette_survival(),
+            batch_size: default_batch_size(),
+        }
+    }
+}
+
+/// The two spectral estimators of physics.md section 1.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Estimator {
+    /// Each packet carries a whole spectrum in the grid's bins.
+    #[default]
+    Polychromatic,
+    /// Each photon carries one bin.
+    Monochromatic,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridConfig {
+    pub lo_nm: Option<f64>,
+    pub hi_nm: Option<f64>,
+    pub bins: Option<usize>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldConfig {
+    #[serde(default = "one")]
+    pub refractive_index: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for WorldConfig {
+    fn default() -> Self {
+        Self {
+            refractive_index: 1.0,
+        }
+    }
+}
+
+/// A spectrum as written: a constant, a CSV path (relative to the config file), or a
+/// Gaussian band.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum SpectrumConfig {
+    Constant(f64),
+    Csv(String),
+    Gaussian { gaussian: GaussianBand },
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaussianBand {
+    pub peak_nm: f64,
+    pub fwhm_nm: f64,
+    /// Value at the peak (default 1).
+    #[serde(default = "one")]
+    pub peak: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourceConfig {
+    pub kind: SourceKind,
+    /// Rectangle centre or beam/point position, mm.
+    #[serde(default)]
+    pub position_mm: [f64; 3],
+    /// Rectangle side lengths along x and y, mm (the rectangle faces +z).
+    #[serde(default)]
+    pub size_mm: Option<[f64; 2]>,
+    /// Pencil beam direction (normalised on load).
+    #[serde(default)]
+    pub direction: Option<[f64; 3]>,
+    /// Radiant power, W. Give this or `luminous_flux_lm`.
+    #[serde(default)]
+    pub power_w: Option<f64>,
+    /// Luminous flux, lm (683 lm/W weighted by V(lambda)).
+    #[serde(default)]
+    pub luminous_flux_lm: Option<f64>,
+    /// Relative spectral power density (W/nm up to scale).
+    pub spectrum: SpectrumConfig,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SourceKind {
+    /// Lambertian emitter, rectangle in a plane z = const facing +z.
+    Rectangle,
+    /// Collimated beam from one point.
+    Pencil,
+    /// Isotropic point emitter.
+    Point,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyConfig {
+    pub shape: ShapeKind,
+    /// Box: centre (x, y) mm; cylinder: axis position (x, y) mm.
+    #[serde(default)]
+    pub centre_mm: [f64; 2],
+    /// Box sides along x and y, mm.
+    #[serde(default)]
+    pub size_mm: Option<[f64; 2]>,
+    /// Cylinder radius, mm.
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+    /// Bottom and top planes, mm (all shapes are z-aligned).
+    pub z_min_mm: f64,
+    pub z_max_mm: f64,
+    /// Binder (host) refractive index.
+    pub refractive_index: f64,
+    /// Binder absorption coefficient, 1/mm (to heat).
+    #[serde(default = "zero_spectrum")]
+    pub absorption_per_mm: SpectrumConfig,
+    /// A particle suspension in the binder (phosphor grains or any scatterer).
+    #[serde(default)]
+    pub phosphor: Option<ParticlesConfig>,
+}
+
+fn zero_spectrum() -> SpectrumConfig {
+    SpectrumConfig::Constant(0.0)
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Box,
+    Cylinder,
+    /// Infinite in x and y.
+    Slab,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticlesConfig {
+    pub diameter_um: f64,
+    pub refractive_index: f64,
+    /// Absorption coefficient of the grain material, 1/mm (drives excitation).
+    #[serde(default = "zero_spectrum")]
+    pub absorption_per_mm: SpectrumConfig,
+    /// Volume fraction of grains in the binder, [0, 0.74].
+    pub volume_fraction: f64,
+    /// How the grains' optics are obtained.
+    #[serde(default)]
+    pub optics: ParticleOptics,
+    /// Henyey-Greenstein asymmetry g of the grains.
+    pub g: f64,
+    #[serde(default)]
+    pub fluorescence: Option<FluorescenceConfig>,
+}
+
+/// Particle optics models.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ParticleOptics {
+    /// Large-sphere limit (x >> 1): Q_ext = 2 (extinction paradox), Q_abs from the chord
+    /// distribution of a sphere with bulk absorption alpha: Q_abs = 1 - 2(1-(1+k)e^-k)/k^2,
+    /// k = 2 alpha a (Bohren and Huffman 1983, sec. 7.? anomalous absorption), Q_sca = Q_ext - Q_abs.
+    #[default]
+    Geometric,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluorescenceConfig {
+    /// Photons emitted per photon absorbed (scales the yield matrix; 0..=1).
+    #[serde(default = "one")]
+    pub quantum_yield: f64,
+    /// Excitation-emission matrix as CSV (see README), or a parametric generator.
+    pub yield_matrix: YieldConfig,
+    /// Allow emission at shorter wavelengths than excitation (not physical for phosphors).
+    #[serde(default)]
+    pub allow_anti_stokes: bool,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum YieldConfig {
+    Csv(String),
+    Parametric { parametric: ParametricYield },
+}
+
+/// Ce:YAG-like excitation-dependent emission: a Gaussian band whose peak moves red with
+/// longer excitation (the paper's Fig. 6), truncated to the Stokes side.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParametricYield {
+    pub emission_peak_nm: f64,
+    pub emission_fwhm_nm: f64,
+    pub reference_excitation_nm: f64,
+    /// nm of emission-peak shift per nm of excitation shift.
+    #[serde(default)]
+    pub peak_shift_per_nm: f64,
+    /// Relative yield drop per nm of excitation beyond the reference (clamped at 0).
+    #[serde(default)]
+    pub yield_drop_per_nm: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceConfig {
+    pub shape: SurfaceShape,
+    /// Centre of the rectangle or disc, mm; the surface lies in z = position_mm[2], facing +z.
+    #[serde(default)]
+    pub position_mm: [f64; 3],
+    #[serde(default)]
+    pub size_mm: Option<[f64; 2]>,
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+    pub reflectance: SpectrumConfig,
+    #[serde(default)]
+    pub reflection: ReflectionKind,
+    /// Where coplanar surfaces overlap, the higher priority is hit.
+    #[serde(default)]
+    pub priority: i32,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceShape {
+    Rectangle,
+    Disc,
+    Plane,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ReflectionKind {
+    #[default]
+    Diffuse,
+    Specular,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectorConfig {
+    pub kind: DetectorKind,
+    /// Body and face watched by surface detectors.
+    #[serde(default)]
+    pub body: Option<String>,
+    #[serde(default)]
+    pub face: Option<FaceName>,
+    /// Map pixels.
+    #[serde(default)]
+    pub nx: Option<usize>,
+    #[serde(default)]
+    pub ny: Option<usize>,
+    /// Polar-angle bins of escape detectors (0-180 degrees from +z).
+    #[serde(default)]
+    pub bins: Option<usize>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DetectorKind {
+    /// Spectral map of light leaving a body's top or bottom face.
+    SurfaceMap,
+    /// Spectrum leaving one face of a body.
+    SurfaceSpectrum,
+    /// Spectrum of light leaving the scene, by polar angle.
+    EscapeAngle,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[serde(rename_all = "snake_case")]
+pub enum FaceName {
+    Top,
+    Bottom,
+    Side,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ColourConfig {
+    /// The surface_map detector whose central zone is judged.
+    pub map: String,
+    /// Central zone rectangle: centre and size, mm (the paper: the area above the die).
+    pub zone_centre_mm: [f64; 2],
+    pub zone_size_mm: [f64; 2],
+}

@@ -1,0 +1,10 @@
+//! Rays and shapes: z-aligned convex bodies (box, cylinder, infinite slab), planar opaque
+//! surfaces, direction frames and direction samplers.
+
+pub mod frame;
+pub mod planar;
+pub mod sampling;
+pub mod shape;
+
+pub use planar::Planar;
+pub use shape::{FaceHit, Shape};

@@ -1,0 +1,251 @@
+//! Z-aligned convex bodies. A photon knows which body it is in (its region), so a shape
+//! answers two questions: where a ray from inside leaves it, and where a ray from outside
+//! enters it. Faces are named as the detectors see them: top (+z), bottom (-z), side.
+
+use crate::config::FaceName;
+use glam::DVec3;
+
+/// Distances below this (mm) count as "on the surface already": a ray leaving a face is not
+/// re-hit by it.
+pub const T_EPS_MM: f64 = 1e-10;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Box { min: DVec3, max: DVec3 },
+    Cylinder { cx: f64, cy: f64, radius: f64, z0: f64, z1: f64 },
+    Slab { z0: f64, z1: f64 },
+}
+
+/// A boundary crossing: distance along the ray, the face, and its outward unit normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceHit {
+    pub t: f64,
+    pub face: FaceName,
+    pub normal: DVec3,
+}
+
+fn z_face(dz: f64) -> (FaceName, DVec3) {
+    if dz > 0.0 {
+        (FaceName::Top, DVec3::Z)
+    } else {
+        (FaceName::Bottom, DVec3::NEG_Z)
+    }
+}
+
+/// Parametric interval of a ray inside `lo <= p + t d <= hi` along one axis, with the
+/// faces at either end (entering, leaving). `None` if parallel and outside.
+fn axis_interval(p: f64, d: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
+    if d == 0.0 {
+        return (p >= lo && p <= hi).then_some((f64::NEG_INFINITY, f64::INFINITY));
+    }
+    let (a, b) = ((lo - p) / d, (hi - p) / d);
+    Some(if a < b { (a, b) } else { (b, a) })
+}
+
+impl Shape {
+    pub fn z_range(&self) -> (f64, f64) {
+        match *self {
+            Shape::Box { min, max } => (min.z, max.z),
+            Shape::Cylinder { z0, z1, .. } | Shape::Slab { z0, z1 } => (z0, z1),
+        }
+    }
+
+    /// Axis-aligned bounds (x and y infinite for a slab).
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        match *self {
+            Shape::Box { min, max } => (min, max),
+            Shape::Cylinder { cx, cy, radius, z0, z1 } => (
+                DVec3::new(cx - radius, cy - radius, z0),
+                DVec3::new(cx + radius, cy + radius, z1),
+            ),
+            Shape::Slab { z0, z1 } => (
+                DVec3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, z0),
+                DVec3::new(f64::INFINITY, f64::INFINITY, z1),
+            ),
+        }
+    }
+
+    /// Strictly inside (used to place sources; boundaries are tracked, not tested).
+    pub fn contains(&self, p: DVec3) -> bool {
+        let (z0, z1) = self.z_range();
+        if !(p.z > z0 && p.z < z1) {
+            return false;
+        }
+        match *self {
+            Shape::Box { min, max } => p.x > min.x && p.x < max.x && p.y > min.y && p.y < max.y,
+            Shape::Cylinder { cx, cy, radius, .. } => {
+                (p.x - cx).powi(2) + (p.y - cy).powi(2) < radius * radius
+            }
+            Shape::Slab { .. } => true,
+        }
+    }
+
+    /// Where a ray from inside leaves. Never negative: a point that rounding put just
+    /// outside leaves at t = 0.
+    pub fn exit(&self, p: DVec3, d: DVec3) -> FaceHit {
+        let (z0, z1) = self.z_range();
+        let (face, normal) = z_face(d.z);
+        let mut best = FaceHit {
+            t: if d.z > 0.0 {
+                (z1 - p.z) / d.z
+            } else if d.z < 0.0 {
+                (z0 - p.z) / d.z
+            } else {
+                f64::INFINITY
+            },
+            face,
+            normal,
+        };
+        match *self {
+            Shape::Box { min, max } => {
+                for (axis, n) in [(0usize, DVec3::X), (1, DVec3::Y)] {
+                    let (pa, da, lo, hi) = (p[axis], d[axis], min[axis], max[axis]);
+                    let cand = if da > 0.0 {
+                        Some(((hi - pa) / da, n))
+                    } else if da < 0.0 {
+                        Some(((lo - pa) / da, -n))
+                    } else {
+                        None
+                    };
+                    if let Some((t, n)) = cand {
+                        if t < best.t {
+                            best = FaceHit { t, face: FaceName::Side, normal: n };
+                        }
+                    }
+                }
+            }
+            Shape::Cylinder { cx, cy, radius, .. } => {
+                let (ox, oy) = (p.x - cx, p.y - cy);
+                let a = d.x * d.x + d.y * d.y;
+                if a > 0.0 {
+                    let b = ox * d.x + oy * d.y;
+                    let c = ox * ox + oy * oy - radius * radius;
+                    let disc = (b * b - a * c).max(0.0);
+                    // the far root is the exit; written to avoid cancellation
+                    let t = if b <= 0.0 {
+                        (-b + disc.sqrt()) / a
+                    } else {
+                        let q = -b - disc.sqrt();
+                        if q != 0.0 { c / q } else { 0.0 }
+                    };
+                    if t < best.t {
+                        let hit = p + d * t;
+                        let n = DVec3::new(hit.x - cx, hit.y - cy, 0.0).normalize_or(DVec3::X);
+                        best = FaceHit { t, face: FaceName::Side, normal: n };
+                    }
+                }
+            }
+            Shape::Slab { .. } => {}
+        }
+        best.t = best.t.max(0.0);
+        best
+    }
+
+    /// Where a ray from outside enters, if it does.
+    pub fn entry(&self, p: DVec3, d: DVec3) -> Option<FaceHit> {
+        let (z0, z1) = self.z_range();
+        let (mut near, mut far) = axis_interval(p.z, d.z, z0, z1)?;
+        let (face, _) = z_face(-d.z);
+        let normal = if d.z > 0.0 { DVec3::NEG_Z } else { DVec3::Z };
+        let mut hit_face = (face, normal);
+        match *self {
+            Shape::Box { min, max } => {
+                for (axis, n) in [(0usize, DVec3::X), (1, DVec3::Y)] {
+                    let (a, b) = axis_interval(p[axis], d[axis], min[axis], max[axis])?;
+                    if a > near {
+                        near = a;
+                        hit_face = (FaceName::Side, if d[axis] > 0.0 { -n } else { n });
+                    }
+                    far = far.min(b);
+                }
+            }
+            Shape::Cylinder { cx, cy, radius, .. } => {
+                let (ox, oy) = (p.x - cx, p.y - cy);
+                let a = d.x * d.x + d.y * d.y;
+                let c = ox * ox + oy * oy - radius * radius;
+                if a == 0.0 {
+                    if c >= 0.0 {
+                        return None;
+                    }
+                } else {
+                    let b = ox * d.x + oy * d.y;
+                    let disc = b * b - a * c;
+                    if disc < 0.0 {
+                        return None;
+                    }
+                    let s = disc.sqrt();
+                    let q = if b > 0.0 { -b - s } else { -b + s };
+                    let (mut r0, mut r1) = (q / a, if q != 0.0 { c / q } else { 0.0 });
+                    if r0 > r1 {
+                        std::mem::swap(&mut r0, &mut r1);
+                    }
+                    if r0 > near {
+                        near = r0;
+                        let h = p + d * r0;
+                        let n = DVec3::new(h.x - cx, h.y - cy, 0.0).normalize_or(DVec3::X);
+                        hit_face = (FaceName::Side, n);
+                    }
+                    far = far.min(r1);
+                }
+            }
+            Shape::Slab { .. } => {}
+        }
+        if far <= T_EPS_MM || near >= far || near < -1e-9 {
+            return None;
+        }
+        Some(FaceHit {
+            t: near.max(0.0),
+            face: hit_face.0,
+            normal: hit_face.1,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cyl() -> Shape {
+        Shape::Cylinder { cx: 0.0, cy: 0.0, radius: 1.25, z0: 0.005, z1: 0.255 }
+    }
+
+    #[test]
+    fn cylinder_entry_and_exit() {
+        let s = cyl();
+        let h = s.entry(DVec3::new(0.3, 0.2, 0.0), DVec3::Z).unwrap();
+        assert!((h.t - 0.005).abs() < 1e-12);
+        assert_eq!(h.face, FaceName::Bottom);
+        assert_eq!(h.normal, DVec3::NEG_Z);
+        let e = s.exit(DVec3::new(0.3, 0.2, 0.1), DVec3::Z);
+        assert_eq!(e.face, FaceName::Top);
+        assert!((e.t - 0.155).abs() < 1e-12);
+        let e = s.exit(DVec3::new(0.0, 0.0, 0.1), DVec3::X);
+        assert_eq!(e.face, FaceName::Side);
+        assert!((e.t - 1.25).abs() < 1e-12);
+        assert!((e.normal - DVec3::X).length() < 1e-12);
+        // from the side, outside
+        let h = s.entry(DVec3::new(-3.0, 0.0, 0.1), DVec3::X).unwrap();
+        assert_eq!(h.face, FaceName::Side);
+        assert!((h.t - 1.75).abs() < 1e-12);
+        // misses above
+        assert!(s.entry(DVec3::new(-3.0, 0.0, 0.3), DVec3::X).is_none());
+        // a ray leaving the top face does not re-enter
+        assert!(s.entry(DVec3::new(0.0, 0.0, 0.255), DVec3::Z).is_none());
+    }
+
+    #[test]
+    fn box_and_slab() {
+        let b = Shape::Box { min: DVec3::new(-1.0, -1.0, 0.0), max: DVec3::new(1.0, 1.0, 1.0) };
+        let d = DVec3::new(1.0, 0.0, 1.0).normalize();
+        let h = b.entry(DVec3::new(-2.0, 0.0, 0.0), d).unwrap();
+        assert_eq!(h.face, FaceName::Side);
+        assert_eq!(h.normal, DVec3::NEG_X);
+        let e = b.exit(DVec3::new(0.0, 0.0, 0.5), d);
+        assert_eq!(e.face, FaceName::Top);
+        let s = Shape::Slab { z0: 0.0, z1: 0.2 };
+        assert!(s.entry(DVec3::new(5.0, 5.0, -1.0), DVec3::X).is_none());
+        let h = s.entry(DVec3::new(5.0, 5.0, -1.0), DVec3::Z).unwrap();
+        assert!((h.t - 1.0).abs() < 1e-12);
+        assert!(s.contains(DVec3::new(1e6, 0.0, 0.1)));
+    }
+}

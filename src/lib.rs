@@ -1,0 +1,37 @@
+//! fluoray: forward spectral Monte Carlo of light in fluorescent, scattering media.
+//!
+//! The flow of one run (see `../shared/docs/architecture.md` in the project's notes):
+//!
+//! ```text
+//! config (TOML) -> scene::build (validated, immutable: grid, media, geometry, detectors)
+//!   -> [emission] --chan--> [transport workers x N] --chan--> [detection, in batch order]
+//!        batch b, stream f(seed, b)   wavefront loop per batch:      bins exits into
+//!                                       transport (free flight)      tallies with
+//!                                       particle interaction         per-batch moments
+//!                                       interface refraction
+//!                                       roulette, compaction
+//!   -> report (summary.json, PNG map, CSV spectra)
+//! ```
+//! Systems are plain functions over batch columns (`systems`); the driver that chains them
+//! is in `pipeline`; physics lives in `medium`, `optics`, `fluorescence`, `colour`.
+
+pub mod cli;
+pub mod colour;
+pub mod config;
+pub mod error;
+pub mod fluorescence;
+pub mod geometry;
+pub mod io;
+pub mod medium;
+pub mod optics;
+pub mod photon;
+pub mod pipeline;
+pub mod report;
+pub mod rng;
+pub mod scene;
+pub mod spectrum;
+pub mod stats;
+pub mod systems;
+pub mod tally;
+
+pub use error::Error;

@@ -1,0 +1,77 @@
+//! Optical properties of a medium per spectral bin: extinction and how a collision splits
+//! into scattering, phosphor absorption and binder absorption (physics.md section 5), plus
+//! the phase function and the grains' optics.
+
+pub mod particles;
+pub mod phase_hg;
+
+use crate::fluorescence::YieldMatrix;
+pub use phase_hg::HenyeyGreenstein;
+
+/// A homogeneous medium on the scene's grid.
+#[derive(Clone, Debug)]
+pub struct Medium {
+    pub refractive_index: f64,
+    /// Extinction mu_t per bin, 1/mm.
+    pub mu_t_per_mm: Vec<f64>,
+    /// a_k = mu_s / mu_t: scattered fraction of a collision.
+    pub scatter_albedo: Vec<f64>,
+    /// b_k = mu_a,phosphor / mu_t: absorbed by the grains (excites fluorescence).
+    pub phosphor_albedo: Vec<f64>,
+    /// c_k = mu_a,binder / mu_t: absorbed by the binder (heat).
+    pub binder_albedo: Vec<f64>,
+    /// mu_t is the same in every bin: free-flight reweighting is the identity.
+    pub grey: bool,
+    /// No extinction at all: photons fly straight to the next boundary.
+    pub clear: bool,
+    pub phase: HenyeyGreenstein,
+    pub fluorescence: Option<YieldMatrix>,
+}
+
+impl Medium {
+    /// A non-scattering, non-absorbing medium of index `n` on `bins` bins.
+    pub fn clear(refractive_index: f64, bins: usize) -> Self {
+        Self {
+            refractive_index,
+            mu_t_per_mm: vec![0.0; bins],
+            scatter_albedo: vec![0.0; bins],
+            phosphor_albedo: vec![0.0; bins],
+            binder_albedo: vec![0.0; bins],
+            grey: true,
+            clear: true,
+            phase: HenyeyGreenstein::new(0.0).expect("g = 0 is valid"),
+            fluorescence: None,
+        }
+    }
+
+    /// Combine binder absorption and particle scattering/absorption coefficients (1/mm).
+    pub fn from_coefficients(
+        refractive_index: f64,
+        mu_s: &[f64],
+        mu_a_phosphor: &[f64],
+        mu_a_binder: &[f64],
+        phase: HenyeyGreenstein,
+        fluorescence: Option<YieldMatrix>,
+    ) -> Self {
+        let bins = mu_s.len();
+        let mut m = Self::clear(refractive_index, bins);
+        for k in 0..bins {
+            let mu_t = mu_s[k] + mu_a_phosphor[k] + mu_a_binder[k];
+            m.mu_t_per_mm[k] = mu_t;
+            if mu_t > 0.0 {
+                m.scatter_albedo[k] = mu_s[k] / mu_t;
+                m.phosphor_albedo[k] = mu_a_phosphor[k] / mu_t;
+                m.binder_albedo[k] = mu_a_binder[k] / mu_t;
+            }
+        }
+        let first = m.mu_t_per_mm[0];
+        m.grey = m
+            .mu_t_per_mm
+            .iter()
+            .all(|&v| (v - first).abs() <= 1e-12 * first.abs().max(1e-300));
+        m.clear = m.mu_t_per_mm.iter().all(|&v| v == 0.0);
+        m.phase = phase;
+        m.fluorescence = fluorescence;
+        m
+    }
+}

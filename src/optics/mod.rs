@@ -1,0 +1,4 @@
+//! Smooth dielectric interfaces (Fresnel, Snell) and mirror reflection.
+
+pub mod fresnel;
+pub mod reflect;

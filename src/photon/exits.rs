@@ -1,0 +1,89 @@
+//! Light leaving a body or the scene, as recorded by the refraction stage and binned into
+//! tallies by the detection stage (in batch order, for determinism).
+
+use crate::config::FaceName;
+use glam::DVec3;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ExitKind {
+    /// Refracted out of `body` through `face`.
+    Face { body: u16, face: FaceName },
+    /// Left the scene towards infinity.
+    Escape,
+}
+
+/// A batch's exit records and its scalar ledger terms (W).
+#[derive(Clone, Debug, Default)]
+pub struct ExitBatch {
+    pub batch_id: u64,
+    pub photons: u64,
+    pub bins: usize,
+    pub kind: Vec<ExitKind>,
+    pub pos: Vec<DVec3>,
+    pub dir: Vec<DVec3>,
+    /// Whether the light was scattered or re-emitted at least once.
+    pub diffuse: Vec<bool>,
+    /// Power per bin, W (weight already folded in).
+    pub power: Vec<f64>,
+    /// Emitted power per bin, W.
+    pub emitted: Vec<f64>,
+    pub ledger: BatchLedger,
+}
+
+/// Energy bookkeeping of one batch (physics.md section 8), W.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BatchLedger {
+    pub emitted_w: f64,
+    pub escaped_w: f64,
+    /// Absorbed by opaque surfaces.
+    pub absorbed_w: f64,
+    /// Binder absorption plus Stokes loss plus quantum-yield loss.
+    pub heat_w: f64,
+    pub roulette_killed_w: f64,
+    pub roulette_gained_w: f64,
+    /// Cut at the bounce limit.
+    pub lost_w: f64,
+    /// Net weight change of the free-flight importance reweighting (zero in expectation).
+    pub reweight_gained_w: f64,
+    pub reweight_lost_w: f64,
+    /// Photon rates (photons/s) emitted and escaped.
+    pub emitted_photons: f64,
+    pub escaped_photons: f64,
+    pub collisions: f64,
+    pub segments: f64,
+}
+
+impl ExitBatch {
+    pub fn clear(&mut self, bins: usize) {
+        self.bins = bins;
+        self.kind.clear();
+        self.pos.clear();
+        self.dir.clear();
+        self.diffuse.clear();
+        self.power.clear();
+        self.emitted.clear();
+        self.emitted.resize(bins, 0.0);
+        self.ledger = BatchLedger::default();
+    }
+
+    pub fn len(&self) -> usize {
+        self.kind.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.kind.is_empty()
+    }
+
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.power[i * self.bins..(i + 1) * self.bins]
+    }
+
+    /// Record an exit of `weight` times `spectrum`.
+    pub fn push(&mut self, kind: ExitKind, pos: DVec3, dir: DVec3, diffuse: bool, weight: f64, spectrum: &[f64]) {
+        self.kind.push(kind);
+        self.pos.push(pos);
+        self.dir.push(dir);
+        self.diffuse.push(diffuse);
+        self.power.extend(spectrum.iter().map(|s| s * weight));
+    }
+}

@@ -1,0 +1,137 @@
+//! emission --chan<Work>--> transport workers x N --chan<Work>--> detection (this thread),
+//! with empty buffers returning to emission through a free list. Batch b always uses stream
+//! f(seed, b) and is added to the run tally in batch order, so results are identical for any
+//! thread count. Memory is bounded by the pool of buffers, not by the photon count.
+
+use super::counters::StageCounters;
+use super::trace::trace_batch;
+use crate::photon::{ExitBatch, PhotonBatch};
+use crate::rng::BatchRng;
+use crate::scene::Scene;
+use crate::systems::{detect::detect, emit::emit};
+use crate::tally::{BatchTally, RunTally};
+use crossbeam_channel::{bounded, unbounded};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// A batch buffer travelling round the pipeline.
+struct Work {
+    photons: PhotonBatch,
+    exits: ExitBatch,
+    scratch: Vec<f64>,
+}
+
+/// What a run produced.
+pub struct RunResult {
+    pub tally: RunTally,
+    pub wall_s: f64,
+    pub counters: StageCounters,
+    pub threads: usize,
+    /// The run was stopped before all batches were traced.
+    pub interrupted: bool,
+}
+
+/// Trace batches `first..last` of the scene's run on `threads` workers. `on_batch` is called
+/// after each batch is tallied (progress); `stop` ends the run early at a batch boundary.
+pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>, stop: &AtomicBool, on_batch: &(dyn Fn(u64) + Sync)) -> RunResult {
+    let start = Instant::now();
+    let threads = threads.max(1);
+    let bins = scene.grid.bins;
+    let run = &scene.run;
+    let batch_size = run.batch_size as u64;
+    let weight_w = scene.total_power_w / run.photons as f64;
+    let pool = 2 * threads + 2;
+    let (free_tx, free_rx) = unbounded::<Work>();
+    for _ in 0..pool {
+        free_tx
+            .send(Work { photons: PhotonBatch::new(bins), exits: ExitBatch::default(), scratch: Vec::new() })
+            .expect("free list open");
+    }
+    let (work_tx, work_rx) = bounded::<Work>(threads + 1);
+    let (done_tx, done_rx) = bounded::<(Work, StageCounters)>(pool);
+    let mut tally = RunTally::new(bins, scene.layout.blocks, scene.figures.len());
+    let mut counters = StageCounters::default();
+    let mut interrupted = false;
+
+    std::thread::scope(|s| {
+        // emission
+        let emit_counters = s.spawn({
+            let batches = batches.clone();
+            move || {
+                let mut c = StageCounters::default();
+                for b in batches {
+                    if stop.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let Ok(mut w) = free_rx.recv() else { break };
+                    let t = Instant::now();
+                    let first = b * batch_size;
+                    let count = (run.photons.saturating_sub(first)).min(batch_size) as usize;
+                    w.photons.clear();
+                    w.photons.batch_id = b;
+                    w.photons.rng = BatchRng::for_batch(run.seed, b);
+                    w.exits.clear(bins);
+                    w.exits.batch_id = b;
+                    w.exits.photons = count as u64;
+                    emit(&mut w.photons, scene, count, weight_w, &mut w.exits.ledger, &mut w.exits.emitted);
+                    c.emission.record(t, count);
+                    if work_tx.send(w).is_err() {
+                        break;
+                    }
+                }
+                c
+            }
+        });
+        // transport workers
+        for _ in 0..threads {
+            let work_rx = work_rx.clone();
+            let done_tx = done_tx.clone();
+            s.spawn(move || {
+                loop {
+                    let t = Instant::now();
+                    let Ok(mut w) = work_rx.recv() else { break };
+                    let mut c = StageCounters::default();
+                    c.worker_wait.record(t, 0);
+                    trace_batch(&mut w.photons, scene, &mut w.exits, &mut w.scratch, &mut c);
+                    if done_tx.send((w, c)).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(done_tx);
+        drop(work_rx);
+        // detection, in batch order
+        let mut pending: BTreeMap<u64, Work> = BTreeMap::new();
+        let mut next = batches.start;
+        let mut scratch_tally = BatchTally::new(bins, scene.layout.blocks, scene.figures.len());
+        while next < batches.end {
+            let t = Instant::now();
+            let Ok((w, c)) = done_rx.recv() else {
+                interrupted = true;
+                break;
+            };
+            counters.collector_wait.record(t, 0);
+            counters += c;
+            pending.insert(w.exits.batch_id, w);
+            while let Some(w) = pending.remove(&next) {
+                let t = Instant::now();
+                detect(&w.exits, scene, &mut scratch_tally);
+                tally.add_batch(&scratch_tally);
+                counters.detection.record(t, w.exits.len());
+                on_batch(w.exits.photons);
+                let _ = free_tx.send(w);
+                next += 1;
+            }
+        }
+        drop(free_tx);
+        counters += emit_counters.join().expect("emission thread");
+    });
+    RunResult { tally, wall_s: start.elapsed().as_secs_f64(), counters, threads, interrupted }
+}
+
+/// Number of batches of a run.
+pub fn batch_count(photons: u64, batch_size: u32) -> u64 {
+    photons.div_ceil(batch_size as u64)
+}

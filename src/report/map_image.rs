@@ -1,0 +1,47 @@
+//! The top-surface map as an sRGB PNG normalised to its own maximum (the paper's Fig. 7):
+//! each pixel's spectrum -> XYZ -> linear sRGB, scaled so the brightest channel is 1.
+
+use crate::colour::{srgb8, xyz_to_linear_srgb};
+use crate::error::Error;
+use crate::scene::Scene;
+use crate::tally::{DetectorSlot, DetectorSpec, RunTally};
+use std::path::Path;
+
+/// Linear sRGB per pixel, row-major from y0 (bottom) to y1.
+pub fn map_rgb(scene: &Scene, tally: &RunTally, slot: &DetectorSlot) -> (usize, usize, Vec<[f64; 3]>) {
+    let DetectorSpec::SurfaceMap { nx, ny, .. } = slot.spec else { return (0, 0, Vec::new()) };
+    let nb = scene.grid.bins;
+    let px = (0..nx * ny)
+        .map(|p| {
+            let b = slot.first_block + p;
+            let cells = &tally.sum[b * nb..(b + 1) * nb];
+            xyz_to_linear_srgb(scene.cmf.xyz(cells))
+        })
+        .collect();
+    (nx, ny, px)
+}
+
+/// Encode linear RGB pixels (scaled by `1 / norm`) as an 8-bit sRGB image, +y up, each
+/// map pixel drawn as `scale` x `scale` pixels.
+pub fn encode_png(nx: usize, ny: usize, px: &[[f64; 3]], norm: f64, scale: usize) -> Vec<u8> {
+    let (w, h) = (nx * scale, ny * scale);
+    let mut img = image::RgbImage::new(w as u32, h as u32);
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        let (ix, iy) = (x as usize / scale, ny - 1 - y as usize / scale);
+        let rgb = px[iy * nx + ix].map(|v| if norm > 0.0 { (v / norm).max(0.0) } else { 0.0 });
+        *p = image::Rgb(srgb8(rgb));
+    }
+    let mut bytes = Vec::new();
+    image::DynamicImage::ImageRgb8(img)
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .expect("PNG encoding into memory");
+    bytes
+}
+
+pub fn write_map_png(scene: &Scene, tally: &RunTally, slot: &DetectorSlot, path: &Path) -> Result<(), Error> {
+    let (nx, ny, px) = map_rgb(scene, tally, slot);
+    let norm = px.iter().flat_map(|p| p.iter().copied()).fold(0.0, f64::max);
+    let scale = (256 / nx.max(ny)).max(1);
+    crate::io::write_atomic(path, &encode_png(nx, ny, &px, norm, scale))
+}
+

@@ -1,0 +1,198 @@
+//! summary.json: run facts, the energy ledger with standard errors, colour of the central
+//! zone and of all escaping light, and per detector its power and chromaticity.
+
+use crate::colour::{deviation_from_white, xyz_to_linear_srgb, Xyz, KM_LM_PER_W};
+use crate::pipeline::{RunResult, StageCounters};
+use crate::scene::Scene;
+use crate::tally::{LedgerTerm, RunTally, COMPONENTS, LEDGER_TERMS};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub fluoray_version: &'static str,
+    pub scene: String,
+    pub config: String,
+    pub description: Option<String>,
+    pub estimator: crate::config::Estimator,
+    pub photons: u64,
+    pub seed: u64,
+    pub threads: usize,
+    pub batches: u64,
+    pub wall_s: f64,
+    pub photons_per_s: f64,
+    pub grid: crate::spectrum::SpectralGrid,
+    pub ledger: BTreeMap<String, f64>,
+    pub ledger_std_error: BTreeMap<String, f64>,
+    pub photon_number: PhotonNumber,
+    pub colour: ColourSummary,
+    pub detectors: BTreeMap<String, DetectorSummary>,
+    pub segments_per_photon: f64,
+    pub interactions_per_photon: f64,
+    pub profile: StageCounters,
+    /// False when the run stopped before tracing every photon.
+    pub complete: bool,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PhotonNumber {
+    pub emitted_photons_per_s: f64,
+    pub escaped_photons_per_s: f64,
+    pub escaped_photons_per_s_std_error: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Default)]
+pub struct ColourSummary {
+    pub central: Option<ZoneColour>,
+    pub total: Option<FigureColour>,
+}
+
+/// Colour of a figure, each value with its jackknife standard error.
+#[derive(Clone, Debug, Serialize)]
+pub struct FigureColour {
+    pub power_w: f64,
+    pub power_w_std_error: f64,
+    pub flux_lm: f64,
+    pub xy: [f64; 2],
+    pub xy_std_error: [f64; 2],
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ZoneColour {
+    /// Linear sRGB of the zone's mean luminous exitance (Y in lm/mm^2).
+    pub rgb_linear: [f64; 3],
+    pub xy: [f64; 2],
+    pub xy_std_error: [f64; 2],
+    /// The paper's eq. 7 deviation from white.
+    pub d: f64,
+    pub d_std_error: f64,
+    pub power_w: f64,
+    pub area_mm2: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DetectorSummary {
+    pub kind: &'static str,
+    pub power_w: f64,
+    pub power_w_std_error: f64,
+    pub xy: Option<[f64; 2]>,
+}
+
+fn xyz_of(t: [f64; COMPONENTS]) -> Xyz {
+    Xyz { x: t[1], y: t[2], z: t[3] }
+}
+
+fn rgb_of(t: [f64; COMPONENTS]) -> [f64; 3] {
+    xyz_to_linear_srgb(xyz_of(t))
+}
+
+/// Colour and power of figure `f`, with jackknife errors.
+pub fn figure_colour(tally: &RunTally, f: usize) -> Option<FigureColour> {
+    let g = &tally.figures;
+    let (power_w, power_se) = g.derived(f, |t| Some(t[0]))?;
+    let (x, xse) = g.derived(f, |t| xyz_of(t).chromaticity().map(|c| c[0]))?;
+    let (y, yse) = g.derived(f, |t| xyz_of(t).chromaticity().map(|c| c[1]))?;
+    Some(FigureColour {
+        power_w,
+        power_w_std_error: power_se,
+        flux_lm: KM_LM_PER_W * g.total(f)[2],
+        xy: [x, y],
+        xy_std_error: [xse, yse],
+    })
+}
+
+pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summary {
+    let t = &result.tally;
+    let mut ledger = BTreeMap::new();
+    let mut ledger_se = BTreeMap::new();
+    for (i, name) in LEDGER_TERMS.iter().enumerate().take(9) {
+        ledger.insert(name.to_string(), t.ledger_sum[i]);
+        ledger_se.insert(name.to_string(), se(t, i));
+    }
+    ledger.insert("relative_imbalance".into(), relative_imbalance(t));
+    let n = t.photons.max(1) as f64;
+    let mut detectors = BTreeMap::new();
+    for d in &scene.layout.detectors {
+        let f = scene.figures.index(&d.name).expect("every detector has a figure");
+        let (p, pse) = t.figures.derived(f, |v| Some(v[0])).unwrap_or((0.0, f64::NAN));
+        let kind = match d.spec {
+            crate::tally::DetectorSpec::SurfaceMap { .. } => "surface_map",
+            crate::tally::DetectorSpec::SurfaceSpectrum { .. } => "surface_spectrum",
+            crate::tally::DetectorSpec::EscapeAngle { .. } => "escape_angle",
+        };
+        detectors.insert(d.name.clone(), DetectorSummary { kind, power_w: p, power_w_std_error: pse, xy: xyz_of(t.figures.total(f)).chromaticity() });
+    }
+    let central = scene.colour.as_ref().and_then(|zone| {
+        let f = scene.figures.index("central")?;
+        let fc = figure_colour(t, f)?;
+        let total = t.figures.total(f);
+        let pixels = scene.figures.members.iter().filter(|m| m.contains(&(f as u32))).count();
+        let slot = &scene.layout.detectors[zone.detector];
+        let area_mm2 = match slot.spec {
+            crate::tally::DetectorSpec::SurfaceMap { nx, ny, x0, x1, y0, y1, .. } => pixels as f64 * (x1 - x0) * (y1 - y0) / (nx * ny) as f64,
+            _ => f64::NAN,
+        };
+        let scale = KM_LM_PER_W / area_mm2;
+        let rgb = rgb_of(total).map(|v| v * scale);
+        let (d, dse) = t.figures.derived(f, |v| deviation_from_white(rgb_of(v))).unwrap_or((f64::NAN, f64::NAN));
+        Some(ZoneColour { rgb_linear: rgb, xy: fc.xy, xy_std_error: fc.xy_std_error, d, d_std_error: dse, power_w: fc.power_w, area_mm2 })
+    });
+    let total = scene.figures.index("escaped").and_then(|f| figure_colour(t, f));
+    Summary {
+        fluoray_version: env!("CARGO_PKG_VERSION"),
+        scene: scene.name.clone(),
+        config: config_path.display().to_string(),
+        description: scene.description.clone(),
+        estimator: scene.run.estimator,
+        photons: t.photons,
+        seed: scene.run.seed,
+        threads: result.threads,
+        batches: t.batches,
+        wall_s: result.wall_s,
+        photons_per_s: t.photons as f64 / result.wall_s.max(1e-9),
+        grid: scene.grid.clone(),
+        ledger,
+        ledger_std_error: ledger_se,
+        photon_number: PhotonNumber {
+            emitted_photons_per_s: t.ledger_sum[LedgerTerm::EmittedPhotons as usize],
+            escaped_photons_per_s: t.ledger_sum[LedgerTerm::EscapedPhotons as usize],
+            escaped_photons_per_s_std_error: se(t, LedgerTerm::EscapedPhotons as usize),
+        },
+        colour: ColourSummary { central, total },
+        detectors,
+        segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
+        interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
+        profile: result.counters,
+        complete: !result.interrupted && t.photons == scene.run.photons,
+    }
+}
+
+fn se(t: &RunTally, i: usize) -> f64 {
+    let term = [
+        LedgerTerm::Emitted,
+        LedgerTerm::Escaped,
+        LedgerTerm::Absorbed,
+        LedgerTerm::Heat,
+        LedgerTerm::RouletteKilled,
+        LedgerTerm::RouletteGained,
+        LedgerTerm::Lost,
+        LedgerTerm::ReweightGained,
+        LedgerTerm::ReweightLost,
+        LedgerTerm::EmittedPhotons,
+        LedgerTerm::EscapedPhotons,
+        LedgerTerm::Collisions,
+        LedgerTerm::Segments,
+    ][i];
+    t.ledger(term).std_error
+}
+
+/// (emitted + gains - fates) / emitted: zero to rounding when the books close.
+pub fn relative_imbalance(t: &RunTally) -> f64 {
+    let l = |x: LedgerTerm| t.ledger_sum[x as usize];
+    let emitted = l(LedgerTerm::Emitted);
+    let out = l(LedgerTerm::Escaped) + l(LedgerTerm::Absorbed) + l(LedgerTerm::Heat) + l(LedgerTerm::RouletteKilled) - l(LedgerTerm::RouletteGained) + l(LedgerTerm::Lost)
+        - l(LedgerTerm::ReweightGained)
+        + l(LedgerTerm::ReweightLost);
+    (emitted - out) / emitted
+}

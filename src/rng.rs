@@ -1,0 +1,83 @@
+//! Random streams tied to batches, not threads: stream = f(seed, batch_id), so results do
+//! not depend on which worker traces which batch (architecture.md, "Random numbers").
+
+use rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// One batch's random stream (xoshiro256++ seeded by splitmix64 of the (seed, batch) pair).
+#[derive(Clone, Debug)]
+pub struct BatchRng {
+    inner: Xoshiro256PlusPlus,
+}
+
+/// splitmix64 finaliser (Steele, Lea and Flood 2014): decorrelates nearby seeds.
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl BatchRng {
+    /// The stream of batch `batch_id` of a run seeded with `seed`.
+    pub fn for_batch(seed: u64, batch_id: u64) -> Self {
+        let mixed = splitmix64(splitmix64(seed) ^ splitmix64(batch_id.wrapping_add(0x5851_F42D_4C95_7F2D)));
+        Self {
+            inner: Xoshiro256PlusPlus::seed_from_u64(mixed),
+        }
+    }
+
+    /// A stream from a plain seed (tests, one-off sampling).
+    pub fn from_seed(seed: u64) -> Self {
+        Self::for_batch(seed, u64::MAX)
+    }
+
+    /// Uniform in [0, 1) with 53 random bits.
+    #[inline(always)]
+    pub fn uniform(&mut self) -> f64 {
+        (self.inner.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in (0, 1]: safe for `-ln(u)`.
+    #[inline(always)]
+    pub fn uniform_open0(&mut self) -> f64 {
+        1.0 - self.uniform()
+    }
+
+    /// Raw 64 random bits.
+    #[inline(always)]
+    pub fn next_u64(&mut self) -> u64 {
+        self.inner.next_u64()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streams_differ_by_batch_and_repeat_by_seed() {
+        let mut a = BatchRng::for_batch(1, 0);
+        let mut b = BatchRng::for_batch(1, 1);
+        let mut c = BatchRng::for_batch(1, 0);
+        let (x, y, z) = (a.next_u64(), b.next_u64(), c.next_u64());
+        assert_ne!(x, y);
+        assert_eq!(x, z);
+    }
+
+    #[test]
+    fn uniform_in_unit_interval_with_mean_half() {
+        let mut r = BatchRng::from_seed(7);
+        let n = 100_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let u = r.uniform();
+            assert!((0.0..1.0).contains(&u));
+            sum += u;
+        }
+        let mean = sum / n as f64;
+        // standard error of the mean of U(0,1) is sqrt(1/12/n)
+        let z = (mean - 0.5) / (1.0 / 12.0 / n as f64).sqrt();
+        assert!(z.abs() < 4.0, "z = {z}");
+    }
+}

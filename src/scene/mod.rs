@@ -1,0 +1,80 @@
+//! The validated, derived, immutable scene: spectral grid, media tables per region,
+//! geometry, sources, detectors. Built once from the config (`build`) and shared read-only
+//! by every stage. Scene objects are also hecs entities (`entities`), which is how the
+//! build step queries and cross-checks them.
+
+pub mod build;
+pub mod entities;
+pub mod source;
+pub mod spectra;
+pub mod surface;
+
+pub use build::build_scene;
+pub use source::{Source, SourceShape};
+pub use surface::OpaqueSurface;
+
+use crate::config::{Estimator, FaceName};
+use crate::geometry::Shape;
+use crate::medium::Medium;
+use crate::spectrum::SpectralGrid;
+use crate::colour::BinnedCmf;
+use crate::tally::{FigureSet, TallyLayout};
+use serde::Serialize;
+
+/// How a run is traced (from `[run]`, after overrides).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSettings {
+    pub photons: u64,
+    pub seed: u64,
+    pub estimator: Estimator,
+    pub max_bounces: u32,
+    pub roulette_weight: f64,
+    pub roulette_survival: f64,
+    pub batch_size: u32,
+}
+
+/// A z-aligned body filled with one medium; its region is its index + 1.
+#[derive(Clone, Debug)]
+pub struct Body {
+    pub name: String,
+    pub shape: Shape,
+}
+
+/// The central zone of a map whose colour is judged (the paper's eq. 7).
+#[derive(Clone, Debug)]
+pub struct ColourZone {
+    pub detector: usize,
+    pub centre_mm: [f64; 2],
+    pub size_mm: [f64; 2],
+}
+
+pub struct Scene {
+    pub name: String,
+    pub description: Option<String>,
+    pub grid: SpectralGrid,
+    pub lambda_nm: Vec<f64>,
+    pub run: RunSettings,
+    /// Media by region: 0 is the surrounding world, `i + 1` body `i`.
+    pub media: Vec<Medium>,
+    pub bodies: Vec<Body>,
+    /// Sorted by descending priority (the first hit among coplanar surfaces wins).
+    pub surfaces: Vec<OpaqueSurface>,
+    pub sources: Vec<Source>,
+    /// Cumulative source powers normalised to 1 (physics.md eq. 3).
+    pub source_cdf: Vec<f64>,
+    pub total_power_w: f64,
+    pub layout: TallyLayout,
+    /// Power and XYZ summed over detectors and the central zone, per batch group.
+    pub figures: FigureSet,
+    /// Bin-averaged CIE 1931 2-degree colour-matching functions on the grid.
+    pub cmf: BinnedCmf,
+    pub colour: Option<ColourZone>,
+    /// Scene objects as entities (names, shapes, roles), for queries outside the hot path.
+    pub entities: hecs::World,
+}
+
+impl Scene {
+    pub fn body_face_name(&self, body: u16, face: FaceName) -> String {
+        format!("{}.{:?}", self.bodies[body as usize].name, face).to_lowercase()
+    }
+}

@@ -1,0 +1,10 @@
+//! Spectra on one fixed-bin grid (physics.md section 2): the grid, tabulated input
+//! (two-column CSV), and power-conserving resampling of densities onto bins.
+
+pub mod grid;
+pub mod resample;
+pub mod table;
+
+pub use grid::SpectralGrid;
+pub use resample::{bin_averages, bin_integrals};
+pub use table::Tabulated;

@@ -1,0 +1,3 @@
+//! Statistical test harnesses shared by every sampler's tests.
+
+pub mod chi2;

@@ -1,0 +1,74 @@
+//! Detection: bin one batch's exit records into its batch tally (maps, face spectra,
+//! escape by angle, built-in escaped/direct/emitted spectra) and its figures (power and
+//! XYZ per detector and central zone). Runs on the collecting thread in batch order.
+
+use crate::photon::{ExitBatch, ExitKind};
+use crate::scene::Scene;
+use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::{BatchTally, DetectorSpec, COMPONENTS};
+
+pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
+    tally.reset();
+    tally.batch_id = exits.batch_id;
+    tally.photons = exits.photons;
+    tally.ledger = exits.ledger;
+    tally.add(BLOCK_EMITTED, &exits.emitted);
+    for r in 0..exits.len() {
+        let row = exits.row(r);
+        match exits.kind[r] {
+            ExitKind::Escape => {
+                tally.add(BLOCK_ESCAPED, row);
+                if !exits.diffuse[r] {
+                    tally.add(BLOCK_ESCAPED_DIRECT, row);
+                }
+                for d in &scene.layout.detectors {
+                    if let DetectorSpec::EscapeAngle { bins } = d.spec {
+                        let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
+                        let b = ((theta / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
+                        tally.add(d.first_block + b, row);
+                    }
+                }
+            }
+            ExitKind::Face { body, face } => {
+                for d in &scene.layout.detectors {
+                    match d.spec {
+                        DetectorSpec::SurfaceSpectrum { body: b, face: f } if b == body && f == face => tally.add(d.first_block, row),
+                        DetectorSpec::SurfaceMap { body: b, face: f, nx, ny, x0, x1, y0, y1 } if b == body && f == face => {
+                            let p = exits.pos[r];
+                            let ix = (((p.x - x0) / (x1 - x0) * nx as f64).floor().max(0.0) as usize).min(nx - 1);
+                            let iy = (((p.y - y0) / (y1 - y0) * ny as f64).floor().max(0.0) as usize).min(ny - 1);
+                            tally.add(d.first_block + iy * nx + ix, row);
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    // figures: power and XYZ of each touched block, added to the figures holding it
+    let nb = scene.grid.bins;
+    let cmf = &scene.cmf;
+    let touched: Vec<u32> = tally.touched().to_vec();
+    for blk in touched {
+        let blk = blk as usize;
+        let members = &scene.figures.members[blk];
+        if members.is_empty() {
+            continue;
+        }
+        let cells = &tally.cells[blk * nb..(blk + 1) * nb];
+        let mut v = [0.0; COMPONENTS];
+        for k in 0..nb {
+            let p = cells[k];
+            v[0] += p;
+            v[1] += p * cmf.xbar[k];
+            v[2] += p * cmf.ybar[k];
+            v[3] += p * cmf.zbar[k];
+        }
+        for &f in members {
+            let base = f as usize * COMPONENTS;
+            for c in 0..COMPONENTS {
+                tally.figure_values[base + c] += v[c];
+            }
+        }
+    }
+}

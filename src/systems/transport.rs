@@ -1,0 +1,112 @@
+//! Transport (physics.md section 4): free flight to a collision or to the next boundary.
+//! A polychromatic packet samples its distance with its mean extinction mu_bar and every bin
+//! is reweighted exactly (unbiased); the net weight change is booked as reweighting.
+
+use crate::config::Estimator;
+use crate::photon::batch::WORLD;
+use crate::photon::exits::BatchLedger;
+use crate::photon::{Fate, Hit, PhotonBatch};
+use crate::scene::Scene;
+use glam::DVec3;
+
+/// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
+pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hit) {
+    if region != WORLD {
+        let body = region - 1;
+        let h = scene.bodies[body as usize].shape.exit(p, d);
+        return (h.t, Hit::Exit { body, face: h.face, normal: h.normal });
+    }
+    let mut best = (f64::INFINITY, Hit::Escape);
+    for (i, b) in scene.bodies.iter().enumerate() {
+        if let Some(h) = b.shape.entry(p, d) {
+            if h.t < best.0 {
+                best = (h.t, Hit::Enter { body: i as u16, face: h.face, normal: h.normal });
+            }
+        }
+    }
+    // sorted by priority: a coplanar surface of lower priority must be strictly nearer
+    for (i, s) in scene.surfaces.iter().enumerate() {
+        if let Some(t) = s.planar.hit(p, d) {
+            if t < best.0 {
+                best = (t, Hit::Surface { surface: i as u16 });
+            }
+        }
+    }
+    best
+}
+
+/// Move every propagating photon to its collision or boundary.
+pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger) {
+    let nb = batch.bins;
+    let mono = scene.run.estimator == Estimator::Monochromatic;
+    for i in 0..batch.len() {
+        if batch.fate[i] != Fate::Propagating {
+            continue;
+        }
+        ledger.segments += 1.0;
+        let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
+        let (dist, hit) = next_boundary(scene, region, p, d);
+        let m = &scene.media[region as usize];
+        if matches!(hit, Hit::Escape) {
+            batch.fate[i] = Fate::AtInterface;
+            batch.hit[i] = hit;
+            continue;
+        }
+        if m.clear {
+            batch.pos[i] = p + d * dist;
+            batch.fate[i] = Fate::AtInterface;
+            batch.hit[i] = hit;
+            continue;
+        }
+        let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+        let mu_bar = if mono {
+            m.mu_t_per_mm[batch.bin[i] as usize]
+        } else {
+            row.iter().zip(&m.mu_t_per_mm).map(|(s, mu)| s * mu).sum::<f64>()
+        };
+        let t = if mu_bar > 0.0 { -batch.rng.uniform_open0().ln() / mu_bar } else { f64::INFINITY };
+        let collided = t < dist;
+        if !collided && !dist.is_finite() {
+            // flying parallel to a slab's faces in a clear bin: it never arrives anywhere
+            ledger.lost_w += batch.weight[i];
+            batch.fate[i] = Fate::Dead;
+            continue;
+        }
+        let step = if collided { t } else { dist };
+        batch.pos[i] = p + d * step;
+        if collided {
+            batch.fate[i] = Fate::Collided;
+        } else {
+            batch.fate[i] = Fate::AtInterface;
+            batch.hit[i] = hit;
+        }
+        if mono || m.grey {
+            continue;
+        }
+        // s_k <- s_k (mu_k / mu_bar)^[collided] exp(-(mu_k - mu_bar) step), renormalised
+        let mut sum = 0.0;
+        for (s, &mu) in row.iter_mut().zip(&m.mu_t_per_mm) {
+            let mut f = (-(mu - mu_bar) * step).exp();
+            if collided {
+                f *= mu / mu_bar;
+            }
+            *s *= f;
+            sum += *s;
+        }
+        let w = batch.weight[i];
+        if sum > 0.0 {
+            for s in row.iter_mut() {
+                *s /= sum;
+            }
+        }
+        if sum >= 1.0 {
+            ledger.reweight_gained_w += w * (sum - 1.0);
+        } else {
+            ledger.reweight_lost_w += w * (1.0 - sum);
+        }
+        batch.weight[i] = w * sum;
+        if sum <= 0.0 {
+            batch.fate[i] = Fate::Dead;
+        }
+    }
+}

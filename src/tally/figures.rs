@@ -1,0 +1,141 @@
+//! Figures: power and XYZ summed over sets of blocks (a detector, the central zone), kept
+//! per batch group so that derived quantities (xy, d, ratios) get standard errors by the
+//! jackknife over groups. Group of a batch = batch_id mod FIGURE_GROUPS: deterministic.
+
+use serde::Serialize;
+
+pub const FIGURE_GROUPS: usize = 64;
+/// Components of a figure: power (W), then CIE X, Y, Z (W-weighted, unnormalised).
+pub const COMPONENTS: usize = 4;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FigureSet {
+    pub names: Vec<String>,
+    /// For each block, the figures it belongs to.
+    #[serde(skip)]
+    pub members: Vec<Vec<u32>>,
+}
+
+impl FigureSet {
+    pub fn new(blocks: usize) -> Self {
+        Self { names: Vec::new(), members: vec![Vec::new(); blocks] }
+    }
+
+    /// Add a figure over `blocks`; returns its index.
+    pub fn add(&mut self, name: &str, blocks: impl Iterator<Item = usize>) -> usize {
+        let f = self.names.len();
+        self.names.push(name.to_string());
+        for b in blocks {
+            self.members[b].push(f as u32);
+        }
+        f
+    }
+
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+}
+
+/// Per-group figure sums.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureGroups {
+    pub figures: usize,
+    pub photons: Vec<u64>,
+    /// [group][figure][component]
+    pub values: Vec<f64>,
+}
+
+impl FigureGroups {
+    pub fn new(figures: usize) -> Self {
+        Self {
+            figures,
+            photons: vec![0; FIGURE_GROUPS],
+            values: vec![0.0; FIGURE_GROUPS * figures * COMPONENTS],
+        }
+    }
+
+    pub fn add(&mut self, batch_id: u64, photons: u64, batch_values: &[f64]) {
+        let g = (batch_id % FIGURE_GROUPS as u64) as usize;
+        self.photons[g] += photons;
+        let w = self.figures * COMPONENTS;
+        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(batch_values) {
+            *a += b;
+        }
+    }
+
+    pub fn merge(&mut self, o: &FigureGroups) {
+        for (a, b) in self.photons.iter_mut().zip(&o.photons) {
+            *a += b;
+        }
+        for (a, b) in self.values.iter_mut().zip(&o.values) {
+            *a += b;
+        }
+    }
+
+    /// Totals of one figure over all groups: [W, X, Y, Z].
+    pub fn total(&self, f: usize) -> [f64; COMPONENTS] {
+        let mut t = [0.0; COMPONENTS];
+        for g in 0..FIGURE_GROUPS {
+            for (c, v) in t.iter_mut().enumerate() {
+                *v += self.values[(g * self.figures + f) * COMPONENTS + c];
+            }
+        }
+        t
+    }
+
+    /// A derived quantity of one figure's totals and its jackknife standard error (groups
+    /// left out one at a time, totals rescaled to the full photon count).
+    pub fn derived(&self, f: usize, q: impl Fn([f64; COMPONENTS]) -> Option<f64>) -> Option<(f64, f64)> {
+        let total = self.total(f);
+        let value = q(total)?;
+        let n: u64 = self.photons.iter().sum();
+        let used: Vec<usize> = (0..FIGURE_GROUPS).filter(|&g| self.photons[g] > 0).collect();
+        if used.len() < 2 {
+            return Some((value, f64::NAN));
+        }
+        let mut loo = Vec::with_capacity(used.len());
+        for &g in &used {
+            let scale = n as f64 / (n - self.photons[g]) as f64;
+            let mut t = total;
+            for (c, v) in t.iter_mut().enumerate() {
+                *v = (*v - self.values[(g * self.figures + f) * COMPONENTS + c]) * scale;
+            }
+            loo.push(q(t).unwrap_or(f64::NAN));
+        }
+        let m = loo.len() as f64;
+        let mean = loo.iter().sum::<f64>() / m;
+        let var = (m - 1.0) / m * loo.iter().map(|v| (v - mean).powi(2)).sum::<f64>();
+        Some((value, var.sqrt()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jackknife_of_a_mean_matches_the_classic_error() {
+        // figure W = sum of per-photon values u ~ U(0,1): SE of the total = sqrt(N/12)
+        let mut rng = crate::rng::BatchRng::from_seed(11);
+        let mut g = FigureGroups::new(1);
+        let per_batch = 500;
+        for b in 0..640u64 {
+            let s: f64 = (0..per_batch).map(|_| rng.uniform()).sum();
+            g.add(b, per_batch, &[s, 0.0, 0.0, 0.0]);
+        }
+        let (v, se) = g.derived(0, |t| Some(t[0])).unwrap();
+        let n = 640.0 * per_batch as f64;
+        let expect = (n / 12.0).sqrt();
+        // 64 groups: the SE estimate is good to ~ 1/sqrt(128) ~ 9 %
+        assert!((se / expect - 1.0).abs() < 0.36, "{se} vs {expect}");
+        assert!(((v - n / 2.0) / expect).abs() < 4.0);
+    }
+}

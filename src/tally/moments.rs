@@ -1,0 +1,239 @@
+//! Batch tallies and run totals. A batch bins its exits into a sparse scratch tally; the run
+//! adds each batch in batch order: sum x_b and sum x_b^2 / n_b, so the variance of a total
+//! over N photons is N / (B - 1) * (sum x_b^2 / n_b - (sum x_b)^2 / N), exact for unequal
+//! batch sizes (x_b has mean n_b mu and variance n_b sigma^2).
+
+use super::figures::{FigureGroups, COMPONENTS};
+use crate::photon::exits::BatchLedger;
+use serde::Serialize;
+use std::ops::AddAssign;
+
+/// Names of the ledger's scalar terms, in storage order.
+pub const LEDGER_TERMS: [&str; 13] = [
+    "emitted_w",
+    "escaped_w",
+    "absorbed_w",
+    "heat_w",
+    "roulette_killed_w",
+    "roulette_gained_w",
+    "lost_w",
+    "reweight_gained_w",
+    "reweight_lost_w",
+    "emitted_photons_per_s",
+    "escaped_photons_per_s",
+    "collisions",
+    "segments",
+];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LedgerTerm {
+    Emitted = 0,
+    Escaped,
+    Absorbed,
+    Heat,
+    RouletteKilled,
+    RouletteGained,
+    Lost,
+    ReweightGained,
+    ReweightLost,
+    EmittedPhotons,
+    EscapedPhotons,
+    Collisions,
+    Segments,
+}
+
+fn ledger_values(l: &BatchLedger) -> [f64; 13] {
+    [
+        l.emitted_w,
+        l.escaped_w,
+        l.absorbed_w,
+        l.heat_w,
+        l.roulette_killed_w,
+        l.roulette_gained_w,
+        l.lost_w,
+        l.reweight_gained_w,
+        l.reweight_lost_w,
+        l.emitted_photons,
+        l.escaped_photons,
+        l.collisions,
+        l.segments,
+    ]
+}
+
+/// One batch's binned exits: dense cells, with the list of touched blocks so that adding it
+/// to the run costs what the batch touched, not the whole layout.
+#[derive(Clone, Debug)]
+pub struct BatchTally {
+    pub bins: usize,
+    pub cells: Vec<f64>,
+    touched: Vec<u32>,
+    is_touched: Vec<bool>,
+    pub ledger: BatchLedger,
+    pub photons: u64,
+    pub batch_id: u64,
+    /// [figure][component] sums of this batch.
+    pub figure_values: Vec<f64>,
+}
+
+impl BatchTally {
+    pub fn new(bins: usize, blocks: usize, figures: usize) -> Self {
+        Self {
+            bins,
+            cells: vec![0.0; bins * blocks],
+            touched: Vec::new(),
+            is_touched: vec![false; blocks],
+            ledger: BatchLedger::default(),
+            photons: 0,
+            batch_id: 0,
+            figure_values: vec![0.0; figures * COMPONENTS],
+        }
+    }
+
+    pub fn touched(&self) -> &[u32] {
+        &self.touched
+    }
+
+    /// Add `power` (one spectrum) into block `block`.
+    #[inline]
+    pub fn add(&mut self, block: usize, power: &[f64]) {
+        if !self.is_touched[block] {
+            self.is_touched[block] = true;
+            self.touched.push(block as u32);
+        }
+        let cells = &mut self.cells[block * self.bins..(block + 1) * self.bins];
+        for (c, p) in cells.iter_mut().zip(power) {
+            *c += p;
+        }
+    }
+
+    /// Zero what was touched, ready for the next batch.
+    pub fn reset(&mut self) {
+        for &b in &self.touched {
+            let b = b as usize;
+            self.cells[b * self.bins..(b + 1) * self.bins].fill(0.0);
+            self.is_touched[b] = false;
+        }
+        self.touched.clear();
+        self.ledger = BatchLedger::default();
+        self.photons = 0;
+        self.figure_values.fill(0.0);
+    }
+}
+
+/// A figure with its standard error.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Estimate {
+    pub value: f64,
+    pub std_error: f64,
+}
+
+/// Run totals over batches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunTally {
+    pub bins: usize,
+    pub sum: Vec<f64>,
+    pub sum_sq_per_n: Vec<f64>,
+    pub ledger_sum: [f64; 13],
+    pub ledger_sum_sq_per_n: [f64; 13],
+    pub photons: u64,
+    pub batches: u64,
+    pub figures: FigureGroups,
+}
+
+impl RunTally {
+    pub fn new(bins: usize, blocks: usize, figures: usize) -> Self {
+        Self {
+            bins,
+            sum: vec![0.0; bins * blocks],
+            sum_sq_per_n: vec![0.0; bins * blocks],
+            ledger_sum: [0.0; 13],
+            ledger_sum_sq_per_n: [0.0; 13],
+            photons: 0,
+            batches: 0,
+            figures: FigureGroups::new(figures),
+        }
+    }
+
+    /// Add one batch (call in batch order for bit-identical results).
+    pub fn add_batch(&mut self, b: &BatchTally) {
+        let n = b.photons.max(1) as f64;
+        for &blk in &b.touched {
+            let r = blk as usize * self.bins..(blk as usize + 1) * self.bins;
+            for i in r {
+                let x = b.cells[i];
+                self.sum[i] += x;
+                self.sum_sq_per_n[i] += x * x / n;
+            }
+        }
+        for (i, x) in ledger_values(&b.ledger).iter().enumerate() {
+            self.ledger_sum[i] += x;
+            self.ledger_sum_sq_per_n[i] += x * x / n;
+        }
+        self.figures.add(b.batch_id, b.photons, &b.figure_values);
+        self.photons += b.photons;
+        self.batches += 1;
+    }
+
+    fn estimate(&self, sum: f64, sum_sq_per_n: f64) -> Estimate {
+        let n = self.photons as f64;
+        let var = if self.batches > 1 && n > 0.0 {
+            (n / (self.batches - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
+        } else {
+            f64::NAN
+        };
+        Estimate { value: sum, std_error: var.sqrt() }
+    }
+
+    pub fn ledger(&self, t: LedgerTerm) -> Estimate {
+        self.estimate(self.ledger_sum[t as usize], self.ledger_sum_sq_per_n[t as usize])
+    }
+
+    pub fn cell(&self, i: usize) -> Estimate {
+        self.estimate(self.sum[i], self.sum_sq_per_n[i])
+    }
+}
+
+impl AddAssign<&RunTally> for RunTally {
+    fn add_assign(&mut self, o: &RunTally) {
+        for (a, b) in self.sum.iter_mut().zip(&o.sum) {
+            *a += b;
+        }
+        for (a, b) in self.sum_sq_per_n.iter_mut().zip(&o.sum_sq_per_n) {
+            *a += b;
+        }
+        for i in 0..13 {
+            self.ledger_sum[i] += o.ledger_sum[i];
+            self.ledger_sum_sq_per_n[i] += o.ledger_sum_sq_per_n[i];
+        }
+        self.figures.merge(&o.figures);
+        self.photons += o.photons;
+        self.batches += o.batches;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn standard_error_of_a_known_variance() {
+        // each photon contributes 1 with probability p: the total over N has variance N p (1-p)
+        let mut rng = crate::rng::BatchRng::from_seed(3);
+        let (p, per_batch, batches) = (0.3, 1000u64, 400);
+        let mut run = RunTally::new(1, 1, 0);
+        let mut b = BatchTally::new(1, 1, 0);
+        for _ in 0..batches {
+            b.reset();
+            b.photons = per_batch;
+            let hits = (0..per_batch).filter(|_| rng.uniform() < p).count() as f64;
+            b.add(0, &[hits]);
+            run.add_batch(&b);
+        }
+        let e = run.cell(0);
+        let n = (per_batch * batches) as f64;
+        let expected_se = (n * p * (1.0 - p)).sqrt();
+        // the SE estimate from 400 batches is good to ~ 1/sqrt(2*400) = 3.5 %
+        assert!((e.std_error / expected_se - 1.0).abs() < 4.0 * 0.035, "{} vs {}", e.std_error, expected_se);
+        assert!(((e.value - n * p) / expected_se).abs() < 4.0);
+    }
+}
