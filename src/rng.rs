@@ -21,7 +21,8 @@ fn splitmix64(mut z: u64) -> u64 {
 impl BatchRng {
     /// The stream of batch `batch_id` of a run seeded with `seed`.
     pub fn for_batch(seed: u64, batch_id: u64) -> Self {
-        let mixed = splitmix64(splitmix64(seed) ^ splitmix64(batch_id.wrapping_add(0x5851_F42D_4C95_7F2D)));
+        let mixed =
+            splitmix64(splitmix64(seed) ^ splitmix64(batch_id.wrapping_add(0x5851_F42D_4C95_7F2D)));
         Self {
             inner: Xoshiro256PlusPlus::seed_from_u64(mixed),
         }

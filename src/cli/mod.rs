@@ -5,7 +5,11 @@ pub mod run;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser, Debug)]
-#[command(name = "fluoray", version, about = "Forward spectral Monte Carlo of light in fluorescent, scattering media")]
+#[command(
+    name = "fluoray",
+    version,
+    about = "Forward spectral Monte Carlo of light in fluorescent, scattering media"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -66,7 +66,8 @@ pub fn load_scene(config: &Path, overrides: &[String]) -> Result<Scene, Error> {
 /// Trace a whole scene with an optional progress bar.
 pub fn trace(scene: &Scene, threads: usize, progress: bool) -> RunResult {
     let bar = if progress && std::io::stderr().is_terminal() {
-        let b = ProgressBar::with_draw_target(Some(scene.run.photons), ProgressDrawTarget::stderr());
+        let b =
+            ProgressBar::with_draw_target(Some(scene.run.photons), ProgressDrawTarget::stderr());
         b.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} photons  {per_sec}  ETA {eta}")
                 .expect("valid template"),
@@ -89,7 +90,10 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         None => default_threads(),
     };
     let scene = load_scene(&a.config, &overrides(a))?;
-    let out = a.out.clone().unwrap_or_else(|| Path::new("out").join(&scene.name));
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&scene.name));
     // no stale summary may survive a failed run
     let _ = std::fs::remove_file(out.join("summary.json"));
     let result = trace(&scene, threads, true);
@@ -97,7 +101,12 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
     let l = &summary.ledger;
     eprintln!(
         "{}: {} photons ({:?}) in {:.2} s on {} threads = {:.3e} photons/s",
-        scene.name, summary.photons, scene.run.estimator, summary.wall_s, threads, summary.photons_per_s
+        scene.name,
+        summary.photons,
+        scene.run.estimator,
+        summary.wall_s,
+        threads,
+        summary.photons_per_s
     );
     eprintln!(
         "ledger: emitted {:.6e} W = escaped {:.6e} + absorbed {:.6e} + heat {:.6e} + roulette {:.3e} - {:.3e} + lost {:.3e}; imbalance {:.2e}",
@@ -110,11 +119,17 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         );
     }
     if let Some(c) = &summary.colour.total {
-        eprintln!("all escaping light: {:.4e} W, {:.4} lm, xy = ({:.4}, {:.4})", c.power_w, c.flux_lm, c.xy[0], c.xy[1]);
+        eprintln!(
+            "all escaping light: {:.4e} W, {:.4} lm, xy = ({:.4}, {:.4})",
+            c.power_w, c.flux_lm, c.xy[0], c.xy[1]
+        );
     }
     eprintln!("outputs in {}", out.display());
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?
+        );
     }
     Ok(())
 }

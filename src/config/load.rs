@@ -22,17 +22,17 @@ pub fn load_config(path: &Path, overrides: &[String]) -> Result<LoadedConfig, Er
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::input(format!("{file}: cannot read config: {e}")))?;
-    let mut tree: toml::Table = toml::from_str(&text)
-        .map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
+    let mut tree: toml::Table =
+        toml::from_str(&text).map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
     // Deserialise once from text, so that unknown fields and wrong types get line/column.
-    let _checked: Config = toml::from_str(&text)
-        .map_err(|e| Error::input(format!("{file}: {e}")))?;
+    let _checked: Config =
+        toml::from_str(&text).map_err(|e| Error::input(format!("{file}: {e}")))?;
     for ov in overrides {
-        apply_override(&mut tree, ov).map_err(|e| Error::input(format!("{file}: --set {ov}: {e}")))?;
+        apply_override(&mut tree, ov)
+            .map_err(|e| Error::input(format!("{file}: --set {ov}: {e}")))?;
     }
-    let config = Config::deserialize(toml::Value::Table(tree)).map_err(|e| {
-        Error::input(format!("{file}: after --set overrides: {e}"))
-    })?;
+    let config = Config::deserialize(toml::Value::Table(tree))
+        .map_err(|e| Error::input(format!("{file}: after --set overrides: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let name = path
         .file_stem()

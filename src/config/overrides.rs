@@ -43,13 +43,16 @@ pub fn apply_override(tree: &mut toml::Table, assignment: &str) -> Result<(), St
         let entry = table
             .entry(k.clone())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        table = entry.as_table_mut().ok_or_else(|| {
-            format!("'{}' is a value, not a table", keys[..=depth].join("."))
-        })?;
+        table = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("'{}' is a value, not a table", keys[..=depth].join(".")))?;
     }
     if let Some(old) = table.get(last) {
         if old.is_table() {
-            return Err(format!("'{}' is a table; set one of its fields", keys.join(".")));
+            return Err(format!(
+                "'{}' is a table; set one of its fields",
+                keys.join(".")
+            ));
         }
     }
     table.insert(last.clone(), value);
@@ -70,7 +73,9 @@ mod tests {
 
     #[test]
     fn resolves_names_and_parses_values() {
-        let mut t: toml::Table = "[body.cap.phosphor]\nvolume_fraction = 0.1\n".parse().unwrap();
+        let mut t: toml::Table = "[body.cap.phosphor]\nvolume_fraction = 0.1\n"
+            .parse()
+            .unwrap();
         apply_override(&mut t, "cap.phosphor.volume_fraction=0.12").unwrap();
         assert_eq!(
             t["body"]["cap"]["phosphor"]["volume_fraction"].as_float(),

@@ -22,7 +22,11 @@ pub struct YieldMatrix {
 
 impl YieldMatrix {
     /// From Y[k][j] on the grid; errors name the violated rule.
-    pub fn new(grid: &SpectralGrid, photon_yield: Vec<f64>, allow_anti_stokes: bool) -> Result<Self, String> {
+    pub fn new(
+        grid: &SpectralGrid,
+        photon_yield: Vec<f64>,
+        allow_anti_stokes: bool,
+    ) -> Result<Self, String> {
         let nb = grid.bins;
         let lambda = grid.centres_nm();
         let mut energy_yield = vec![0.0; nb * nb];
@@ -33,7 +37,10 @@ impl YieldMatrix {
             let row = &photon_yield[k * nb..(k + 1) * nb];
             let qy: f64 = row.iter().sum();
             if !(qy.is_finite() && row.iter().all(|&y| y >= 0.0)) {
-                return Err(format!("yield at excitation {:.1} nm is negative or not finite", lambda[k]));
+                return Err(format!(
+                    "yield at excitation {:.1} nm is negative or not finite",
+                    lambda[k]
+                ));
             }
             if qy > 1.0 + 1e-9 {
                 return Err(format!(
@@ -97,7 +104,8 @@ impl YieldMatrix {
                 })
                 .collect();
             let total: f64 = band.iter().sum();
-            let qy_k = qy * (1.0 - p.yield_drop_per_nm * (lk - p.reference_excitation_nm).max(0.0)).max(0.0);
+            let qy_k = qy
+                * (1.0 - p.yield_drop_per_nm * (lk - p.reference_excitation_nm).max(0.0)).max(0.0);
             if total > 0.0 {
                 for j in 0..nb {
                     y[k * nb + j] = qy_k * band[j] / total;
@@ -111,13 +119,21 @@ impl YieldMatrix {
     /// `ex_nm, y_1, y_2, ...` of photon yield per nm of emission. Rows are interpolated in
     /// excitation at bin centres (zero outside the table); emission densities are integrated
     /// over each bin; the result is multiplied by `qy`.
-    pub fn from_csv_text(grid: &SpectralGrid, text: &str, origin: &str, qy: f64, allow_anti_stokes: bool) -> Result<Self, String> {
+    pub fn from_csv_text(
+        grid: &SpectralGrid,
+        text: &str,
+        origin: &str,
+        qy: f64,
+        allow_anti_stokes: bool,
+    ) -> Result<Self, String> {
         let mut lines = text
             .lines()
             .enumerate()
             .map(|(i, l)| (i + 1, l.trim()))
             .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (hl, header) = lines.next().ok_or_else(|| format!("{origin}: empty yield matrix"))?;
+        let (hl, header) = lines
+            .next()
+            .ok_or_else(|| format!("{origin}: empty yield matrix"))?;
         let em_nm: Vec<f64> = header
             .split(',')
             .skip(1)
@@ -133,20 +149,36 @@ impl YieldMatrix {
                 .collect::<Result<_, _>>()
                 .map_err(|_| format!("{origin}: line {ln}: expected numbers"))?;
             if v.len() != em_nm.len() + 1 {
-                return Err(format!("{origin}: line {ln}: {} values, header has {} emission wavelengths", v.len() - 1, em_nm.len()));
+                return Err(format!(
+                    "{origin}: line {ln}: {} values, header has {} emission wavelengths",
+                    v.len() - 1,
+                    em_nm.len()
+                ));
             }
             if !allow_anti_stokes {
-                if let Some((e, _)) = em_nm.iter().zip(&v[1..]).find(|(e, y)| **e < v[0] && **y > 0.0) {
-                    return Err(format!("{origin}: line {ln}: anti-Stokes emission at {e} nm for excitation {} nm", v[0]));
+                if let Some((e, _)) = em_nm
+                    .iter()
+                    .zip(&v[1..])
+                    .find(|(e, y)| **e < v[0] && **y > 0.0)
+                {
+                    return Err(format!(
+                        "{origin}: line {ln}: anti-Stokes emission at {e} nm for excitation {} nm",
+                        v[0]
+                    ));
                 }
             }
             if let Some(prev) = ex_nm.last() {
                 if v[0] <= *prev {
-                    return Err(format!("{origin}: line {ln}: excitation wavelengths must ascend"));
+                    return Err(format!(
+                        "{origin}: line {ln}: excitation wavelengths must ascend"
+                    ));
                 }
             }
             ex_nm.push(v[0]);
-            rows.push(Tabulated::new(em_nm.clone(), v[1..].to_vec()).map_err(|e| format!("{origin}: line {ln}: {e}"))?);
+            rows.push(
+                Tabulated::new(em_nm.clone(), v[1..].to_vec())
+                    .map_err(|e| format!("{origin}: line {ln}: {e}"))?,
+            );
         }
         if rows.is_empty() {
             return Err(format!("{origin}: no excitation rows"));
@@ -171,7 +203,11 @@ impl YieldMatrix {
                 let a = rows[r0].integral(edges[j], edges[j + 1]);
                 let b = rows[r1].integral(edges[j], edges[j + 1]);
                 // Stokes at bin level: a bin below the excitation bin gets nothing
-                y[k * nb + j] = if j < k && !allow_anti_stokes { 0.0 } else { qy * (w0 * a + (1.0 - w0) * b) };
+                y[k * nb + j] = if j < k && !allow_anti_stokes {
+                    0.0
+                } else {
+                    qy * (w0 * a + (1.0 - w0) * b)
+                };
             }
         }
         Self::new(grid, y, allow_anti_stokes).map_err(|e| format!("{origin}: {e}"))
@@ -207,7 +243,10 @@ mod tests {
         let m = YieldMatrix::parametric(&grid(), &ceyag(), 0.9).unwrap();
         for k in 0..40 {
             assert!((m.quantum_yield[k] - 0.9).abs() < 1e-12 || m.quantum_yield[k] == 0.0);
-            assert!(m.energy_total[k] <= m.quantum_yield[k] + 1e-12, "Stokes loss is a loss");
+            assert!(
+                m.energy_total[k] <= m.quantum_yield[k] + 1e-12,
+                "Stokes loss is a loss"
+            );
             for j in 0..k {
                 assert_eq!(m.photon_yield[k * 40 + j], 0.0);
             }
@@ -218,7 +257,10 @@ mod tests {
     fn peak_moves_red_with_excitation() {
         let m = YieldMatrix::parametric(&grid(), &ceyag(), 1.0).unwrap();
         let mean = |k: usize| -> f64 {
-            (0..40).map(|j| m.photon_yield[k * 40 + j] * grid().centre_nm(j)).sum::<f64>() / m.quantum_yield[k]
+            (0..40)
+                .map(|j| m.photon_yield[k * 40 + j] * grid().centre_nm(j))
+                .sum::<f64>()
+                / m.quantum_yield[k]
         };
         assert!(mean(10) > mean(2));
     }
@@ -226,10 +268,16 @@ mod tests {
     #[test]
     fn rejects_anti_stokes_and_qy_above_one() {
         let g = SpectralGrid::new(400.0, 600.0, 2).unwrap();
-        assert!(YieldMatrix::new(&g, vec![0.0, 0.5, 0.5, 0.0], false).unwrap_err().contains("anti-Stokes"));
-        assert!(YieldMatrix::new(&g, vec![0.6, 0.6, 0.0, 1.0], false).unwrap_err().contains("> 1"));
+        assert!(YieldMatrix::new(&g, vec![0.0, 0.5, 0.5, 0.0], false)
+            .unwrap_err()
+            .contains("anti-Stokes"));
+        assert!(YieldMatrix::new(&g, vec![0.6, 0.6, 0.0, 1.0], false)
+            .unwrap_err()
+            .contains("> 1"));
         let csv = "ex\\em,400,500,600\n450,0.0,0.01,0.0\n";
-        assert!(YieldMatrix::from_csv_text(&g, csv, "e.csv", 1.0, false).unwrap_err().contains("anti-Stokes"));
+        assert!(YieldMatrix::from_csv_text(&g, csv, "e.csv", 1.0, false)
+            .unwrap_err()
+            .contains("anti-Stokes"));
     }
 
     #[test]

@@ -61,14 +61,20 @@ mod tests {
 
     #[test]
     fn hits_inside_only_and_ahead_only() {
-        let r = Planar::Rectangle { centre: DVec3::ZERO, half: [0.5, 0.5] };
+        let r = Planar::Rectangle {
+            centre: DVec3::ZERO,
+            half: [0.5, 0.5],
+        };
         let p = DVec3::new(0.2, 0.2, 1.0);
         assert!((r.hit(p, DVec3::NEG_Z).unwrap() - 1.0).abs() < 1e-12);
         assert!(r.hit(p, DVec3::Z).is_none());
         assert!(r.hit(DVec3::new(0.7, 0.0, 1.0), DVec3::NEG_Z).is_none());
         // a ray leaving the surface is not re-hit
         assert!(r.hit(DVec3::new(0.0, 0.0, 0.0), DVec3::Z).is_none());
-        let d = Planar::Disc { centre: DVec3::ZERO, radius: 2.0 };
+        let d = Planar::Disc {
+            centre: DVec3::ZERO,
+            radius: 2.0,
+        };
         assert!(d.hit(DVec3::new(1.9, 0.0, 1.0), DVec3::NEG_Z).is_some());
     }
 }

@@ -11,9 +11,21 @@ pub const T_EPS_MM: f64 = 1e-10;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Box { min: DVec3, max: DVec3 },
-    Cylinder { cx: f64, cy: f64, radius: f64, z0: f64, z1: f64 },
-    Slab { z0: f64, z1: f64 },
+    Box {
+        min: DVec3,
+        max: DVec3,
+    },
+    Cylinder {
+        cx: f64,
+        cy: f64,
+        radius: f64,
+        z0: f64,
+        z1: f64,
+    },
+    Slab {
+        z0: f64,
+        z1: f64,
+    },
 }
 
 /// A boundary crossing: distance along the ray, the face, and its outward unit normal.
@@ -54,7 +66,13 @@ impl Shape {
     pub fn bounds(&self) -> (DVec3, DVec3) {
         match *self {
             Shape::Box { min, max } => (min, max),
-            Shape::Cylinder { cx, cy, radius, z0, z1 } => (
+            Shape::Cylinder {
+                cx,
+                cy,
+                radius,
+                z0,
+                z1,
+            } => (
                 DVec3::new(cx - radius, cy - radius, z0),
                 DVec3::new(cx + radius, cy + radius, z1),
             ),
@@ -109,7 +127,11 @@ impl Shape {
                     };
                     if let Some((t, n)) = cand {
                         if t < best.t {
-                            best = FaceHit { t, face: FaceName::Side, normal: n };
+                            best = FaceHit {
+                                t,
+                                face: FaceName::Side,
+                                normal: n,
+                            };
                         }
                     }
                 }
@@ -126,12 +148,20 @@ impl Shape {
                         (-b + disc.sqrt()) / a
                     } else {
                         let q = -b - disc.sqrt();
-                        if q != 0.0 { c / q } else { 0.0 }
+                        if q != 0.0 {
+                            c / q
+                        } else {
+                            0.0
+                        }
                     };
                     if t < best.t {
                         let hit = p + d * t;
                         let n = DVec3::new(hit.x - cx, hit.y - cy, 0.0).normalize_or(DVec3::X);
-                        best = FaceHit { t, face: FaceName::Side, normal: n };
+                        best = FaceHit {
+                            t,
+                            face: FaceName::Side,
+                            normal: n,
+                        };
                     }
                 }
             }
@@ -206,7 +236,13 @@ mod tests {
     use super::*;
 
     fn cyl() -> Shape {
-        Shape::Cylinder { cx: 0.0, cy: 0.0, radius: 1.25, z0: 0.005, z1: 0.255 }
+        Shape::Cylinder {
+            cx: 0.0,
+            cy: 0.0,
+            radius: 1.25,
+            z0: 0.005,
+            z1: 0.255,
+        }
     }
 
     #[test]
@@ -235,7 +271,10 @@ mod tests {
 
     #[test]
     fn box_and_slab() {
-        let b = Shape::Box { min: DVec3::new(-1.0, -1.0, 0.0), max: DVec3::new(1.0, 1.0, 1.0) };
+        let b = Shape::Box {
+            min: DVec3::new(-1.0, -1.0, 0.0),
+            max: DVec3::new(1.0, 1.0, 1.0),
+        };
         let d = DVec3::new(1.0, 0.0, 1.0).normalize();
         let h = b.entry(DVec3::new(-2.0, 0.0, 0.0), d).unwrap();
         assert_eq!(h.face, FaceName::Side);

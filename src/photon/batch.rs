@@ -24,11 +24,21 @@ pub enum Fate {
 pub enum Hit {
     None,
     /// Leaving body `body` through `face` (outward normal).
-    Exit { body: u16, face: FaceName, normal: DVec3 },
+    Exit {
+        body: u16,
+        face: FaceName,
+        normal: DVec3,
+    },
     /// Entering body `body` through `face` (outward normal of the body).
-    Enter { body: u16, face: FaceName, normal: DVec3 },
+    Enter {
+        body: u16,
+        face: FaceName,
+        normal: DVec3,
+    },
     /// Striking opaque surface `surface` travelling along -z (`from_above`) or +z.
-    Surface { surface: u16 },
+    Surface {
+        surface: u16,
+    },
     /// Nothing ahead: leaves the scene.
     Escape,
 }

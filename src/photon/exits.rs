@@ -79,7 +79,15 @@ impl ExitBatch {
     }
 
     /// Record an exit of `weight` times `spectrum`.
-    pub fn push(&mut self, kind: ExitKind, pos: DVec3, dir: DVec3, diffuse: bool, weight: f64, spectrum: &[f64]) {
+    pub fn push(
+        &mut self,
+        kind: ExitKind,
+        pos: DVec3,
+        dir: DVec3,
+        diffuse: bool,
+        weight: f64,
+        spectrum: &[f64],
+    ) {
         self.kind.push(kind);
         self.pos.push(pos);
         self.dir.push(dir);

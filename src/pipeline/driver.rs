@@ -34,7 +34,13 @@ pub struct RunResult {
 
 /// Trace batches `first..last` of the scene's run on `threads` workers. `on_batch` is called
 /// after each batch is tallied (progress); `stop` ends the run early at a batch boundary.
-pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>, stop: &AtomicBool, on_batch: &(dyn Fn(u64) + Sync)) -> RunResult {
+pub fn run_pipeline(
+    scene: &Scene,
+    threads: usize,
+    batches: std::ops::Range<u64>,
+    stop: &AtomicBool,
+    on_batch: &(dyn Fn(u64) + Sync),
+) -> RunResult {
     let start = Instant::now();
     let threads = threads.max(1);
     let bins = scene.grid.bins;
@@ -45,7 +51,11 @@ pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>
     let (free_tx, free_rx) = unbounded::<Work>();
     for _ in 0..pool {
         free_tx
-            .send(Work { photons: PhotonBatch::new(bins), exits: ExitBatch::default(), scratch: Vec::new() })
+            .send(Work {
+                photons: PhotonBatch::new(bins),
+                exits: ExitBatch::default(),
+                scratch: Vec::new(),
+            })
             .expect("free list open");
     }
     let (work_tx, work_rx) = bounded::<Work>(threads + 1);
@@ -74,7 +84,14 @@ pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>
                     w.exits.clear(bins);
                     w.exits.batch_id = b;
                     w.exits.photons = count as u64;
-                    emit(&mut w.photons, scene, count, weight_w, &mut w.exits.ledger, &mut w.exits.emitted);
+                    emit(
+                        &mut w.photons,
+                        scene,
+                        count,
+                        weight_w,
+                        &mut w.exits.ledger,
+                        &mut w.exits.emitted,
+                    );
                     c.emission.record(t, count);
                     if work_tx.send(w).is_err() {
                         break;
@@ -87,16 +104,14 @@ pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>
         for _ in 0..threads {
             let work_rx = work_rx.clone();
             let done_tx = done_tx.clone();
-            s.spawn(move || {
-                loop {
-                    let t = Instant::now();
-                    let Ok(mut w) = work_rx.recv() else { break };
-                    let mut c = StageCounters::default();
-                    c.worker_wait.record(t, 0);
-                    trace_batch(&mut w.photons, scene, &mut w.exits, &mut w.scratch, &mut c);
-                    if done_tx.send((w, c)).is_err() {
-                        break;
-                    }
+            s.spawn(move || loop {
+                let t = Instant::now();
+                let Ok(mut w) = work_rx.recv() else { break };
+                let mut c = StageCounters::default();
+                c.worker_wait.record(t, 0);
+                trace_batch(&mut w.photons, scene, &mut w.exits, &mut w.scratch, &mut c);
+                if done_tx.send((w, c)).is_err() {
+                    break;
                 }
             });
         }
@@ -128,7 +143,13 @@ pub fn run_pipeline(scene: &Scene, threads: usize, batches: std::ops::Range<u64>
         drop(free_tx);
         counters += emit_counters.join().expect("emission thread");
     });
-    RunResult { tally, wall_s: start.elapsed().as_secs_f64(), counters, threads, interrupted }
+    RunResult {
+        tally,
+        wall_s: start.elapsed().as_secs_f64(),
+        counters,
+        threads,
+        interrupted,
+    }
 }
 
 /// Number of batches of a run.

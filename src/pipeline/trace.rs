@@ -9,7 +9,13 @@ use crate::systems::{interact::interact, refract::refract, transport::transport}
 use std::time::Instant;
 
 /// Trace `batch` to extinction, recording exits and ledger terms in `exits`.
-pub fn trace_batch(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch, scratch: &mut Vec<f64>, counters: &mut StageCounters) {
+pub fn trace_batch(
+    batch: &mut PhotonBatch,
+    scene: &Scene,
+    exits: &mut ExitBatch,
+    scratch: &mut Vec<f64>,
+    counters: &mut StageCounters,
+) {
     while !batch.is_empty() {
         let t = Instant::now();
         transport(batch, scene, &mut exits.ledger);
@@ -17,7 +23,9 @@ pub fn trace_batch(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch
 
         let t = Instant::now();
         interact(batch, scene, &mut exits.ledger, scratch);
-        counters.particle_interaction.record(t, batch.fate.iter().filter(|f| **f != Fate::Dead).count());
+        counters
+            .particle_interaction
+            .record(t, batch.fate.iter().filter(|f| **f != Fate::Dead).count());
 
         let t = Instant::now();
         refract(batch, scene, exits);

@@ -12,7 +12,11 @@ use std::path::Path;
 /// spectrum detector, each with `_se`.
 pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Error> {
     let nb = scene.grid.bins;
-    let mut cols: Vec<(String, usize)> = vec![("emitted_w".into(), BLOCK_EMITTED), ("escaped_w".into(), BLOCK_ESCAPED), ("escaped_direct_w".into(), BLOCK_ESCAPED_DIRECT)];
+    let mut cols: Vec<(String, usize)> = vec![
+        ("emitted_w".into(), BLOCK_EMITTED),
+        ("escaped_w".into(), BLOCK_ESCAPED),
+        ("escaped_direct_w".into(), BLOCK_ESCAPED_DIRECT),
+    ];
     for d in &scene.layout.detectors {
         if let DetectorSpec::SurfaceSpectrum { .. } = d.spec {
             cols.push((format!("{}_w", d.name), d.first_block));
@@ -25,7 +29,13 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
     s.push('\n');
     let edges = scene.grid.edges_nm();
     for k in 0..nb {
-        let _ = write!(s, "{:.4},{:.4},{:.4}", scene.lambda_nm[k], edges[k], edges[k + 1]);
+        let _ = write!(
+            s,
+            "{:.4},{:.4},{:.4}",
+            scene.lambda_nm[k],
+            edges[k],
+            edges[k + 1]
+        );
         for (_, b) in &cols {
             let e = t.cell(b * nb + k);
             let _ = write!(s, ",{:.9e},{:.3e}", e.value, e.std_error);
@@ -36,8 +46,24 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
 }
 
 /// <map>.csv: per pixel centre (mm), power (W) and CIE XYZ.
-pub fn write_map(scene: &Scene, t: &RunTally, slot: &DetectorSlot, path: &Path) -> Result<(), Error> {
-    let DetectorSpec::SurfaceMap { nx, ny, x0, x1, y0, y1, .. } = slot.spec else { return Ok(()) };
+pub fn write_map(
+    scene: &Scene,
+    t: &RunTally,
+    slot: &DetectorSlot,
+    path: &Path,
+) -> Result<(), Error> {
+    let DetectorSpec::SurfaceMap {
+        nx,
+        ny,
+        x0,
+        x1,
+        y0,
+        y1,
+        ..
+    } = slot.spec
+    else {
+        return Ok(());
+    };
     let nb = scene.grid.bins;
     let mut s = String::from("x_mm,y_mm,power_w,X,Y,Z\n");
     for iy in 0..ny {
@@ -46,28 +72,58 @@ pub fn write_map(scene: &Scene, t: &RunTally, slot: &DetectorSlot, path: &Path) 
             let cells = &t.sum[b * nb..(b + 1) * nb];
             let xyz = scene.cmf.xyz(cells);
             let p: f64 = cells.iter().sum();
-            let (cx, cy) = (x0 + (ix as f64 + 0.5) * (x1 - x0) / nx as f64, y0 + (iy as f64 + 0.5) * (y1 - y0) / ny as f64);
-            let _ = writeln!(s, "{cx:.5},{cy:.5},{p:.6e},{:.6e},{:.6e},{:.6e}", xyz.x, xyz.y, xyz.z);
+            let (cx, cy) = (
+                x0 + (ix as f64 + 0.5) * (x1 - x0) / nx as f64,
+                y0 + (iy as f64 + 0.5) * (y1 - y0) / ny as f64,
+            );
+            let _ = writeln!(
+                s,
+                "{cx:.5},{cy:.5},{p:.6e},{:.6e},{:.6e},{:.6e}",
+                xyz.x, xyz.y, xyz.z
+            );
         }
     }
     crate::io::write_atomic(path, s.as_bytes())
 }
 
 /// <escape>.csv: per polar-angle bin, power (W), intensity (W/sr) and chromaticity.
-pub fn write_angles(scene: &Scene, t: &RunTally, slot: &DetectorSlot, path: &Path) -> Result<(), Error> {
-    let DetectorSpec::EscapeAngle { bins } = slot.spec else { return Ok(()) };
+pub fn write_angles(
+    scene: &Scene,
+    t: &RunTally,
+    slot: &DetectorSlot,
+    path: &Path,
+) -> Result<(), Error> {
+    let DetectorSpec::EscapeAngle { bins } = slot.spec else {
+        return Ok(());
+    };
     let nb = scene.grid.bins;
-    let mut s = String::from("theta_lo_deg,theta_hi_deg,power_w,power_w_se,intensity_w_per_sr,x,y\n");
+    let mut s =
+        String::from("theta_lo_deg,theta_hi_deg,power_w,power_w_se,intensity_w_per_sr,x,y\n");
     for a in 0..bins {
         let b = slot.first_block + a;
-        let (lo, hi) = (a as f64 * 180.0 / bins as f64, (a + 1) as f64 * 180.0 / bins as f64);
+        let (lo, hi) = (
+            a as f64 * 180.0 / bins as f64,
+            (a + 1) as f64 * 180.0 / bins as f64,
+        );
         let solid = 2.0 * std::f64::consts::PI * (lo.to_radians().cos() - hi.to_radians().cos());
         let cells = &t.sum[b * nb..(b + 1) * nb];
         let p: f64 = cells.iter().sum();
-        let f = scene.figures.index(&format!("{}[{a}]", slot.name)).expect("a figure per angle bin");
-        let se = t.figures.derived(f, |v| Some(v[0])).map_or(f64::NAN, |x| x.1);
+        let f = scene
+            .figures
+            .index(&format!("{}[{a}]", slot.name))
+            .expect("a figure per angle bin");
+        let se = t
+            .figures
+            .derived(f, |v| Some(v[0]))
+            .map_or(f64::NAN, |x| x.1);
         let xy = scene.cmf.xyz(cells).chromaticity().unwrap_or([f64::NAN; 2]);
-        let _ = writeln!(s, "{lo:.3},{hi:.3},{p:.6e},{se:.3e},{:.6e},{:.5},{:.5}", p / solid, xy[0], xy[1]);
+        let _ = writeln!(
+            s,
+            "{lo:.3},{hi:.3},{p:.6e},{se:.3e},{:.6e},{:.5},{:.5}",
+            p / solid,
+            xy[0],
+            xy[1]
+        );
     }
     crate::io::write_atomic(path, s.as_bytes())
 }

@@ -8,8 +8,14 @@ use crate::tally::{DetectorSlot, DetectorSpec, RunTally};
 use std::path::Path;
 
 /// Linear sRGB per pixel, row-major from y0 (bottom) to y1.
-pub fn map_rgb(scene: &Scene, tally: &RunTally, slot: &DetectorSlot) -> (usize, usize, Vec<[f64; 3]>) {
-    let DetectorSpec::SurfaceMap { nx, ny, .. } = slot.spec else { return (0, 0, Vec::new()) };
+pub fn map_rgb(
+    scene: &Scene,
+    tally: &RunTally,
+    slot: &DetectorSlot,
+) -> (usize, usize, Vec<[f64; 3]>) {
+    let DetectorSpec::SurfaceMap { nx, ny, .. } = slot.spec else {
+        return (0, 0, Vec::new());
+    };
     let nb = scene.grid.bins;
     let px = (0..nx * ny)
         .map(|p| {
@@ -33,15 +39,25 @@ pub fn encode_png(nx: usize, ny: usize, px: &[[f64; 3]], norm: f64, scale: usize
     }
     let mut bytes = Vec::new();
     image::DynamicImage::ImageRgb8(img)
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
         .expect("PNG encoding into memory");
     bytes
 }
 
-pub fn write_map_png(scene: &Scene, tally: &RunTally, slot: &DetectorSlot, path: &Path) -> Result<(), Error> {
+pub fn write_map_png(
+    scene: &Scene,
+    tally: &RunTally,
+    slot: &DetectorSlot,
+    path: &Path,
+) -> Result<(), Error> {
     let (nx, ny, px) = map_rgb(scene, tally, slot);
-    let norm = px.iter().flat_map(|p| p.iter().copied()).fold(0.0, f64::max);
+    let norm = px
+        .iter()
+        .flat_map(|p| p.iter().copied())
+        .fold(0.0, f64::max);
     let scale = (256 / nx.max(ny)).max(1);
     crate::io::write_atomic(path, &encode_png(nx, ny, &px, norm, scale))
 }
-

@@ -14,18 +14,39 @@ use std::path::Path;
 
 /// Write every output of a run into `out_dir`; summary.json last, so its presence means the
 /// rest is there.
-pub fn write_outputs(scene: &Scene, result: &RunResult, out_dir: &Path, config_path: &Path) -> Result<Summary, Error> {
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out_dir.display())))?;
+pub fn write_outputs(
+    scene: &Scene,
+    result: &RunResult,
+    out_dir: &Path,
+    config_path: &Path,
+) -> Result<Summary, Error> {
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out_dir.display())))?;
     let summary = summarise(scene, result, config_path);
     csv::write_spectra(scene, &result.tally, &out_dir.join("spectra.csv"))?;
     for d in &scene.layout.detectors {
         match d.spec {
             crate::tally::DetectorSpec::SurfaceMap { .. } => {
-                map_image::write_map_png(scene, &result.tally, d, &out_dir.join(format!("{}.png", d.name)))?;
-                csv::write_map(scene, &result.tally, d, &out_dir.join(format!("{}.csv", d.name)))?;
+                map_image::write_map_png(
+                    scene,
+                    &result.tally,
+                    d,
+                    &out_dir.join(format!("{}.png", d.name)),
+                )?;
+                csv::write_map(
+                    scene,
+                    &result.tally,
+                    d,
+                    &out_dir.join(format!("{}.csv", d.name)),
+                )?;
             }
             crate::tally::DetectorSpec::EscapeAngle { .. } => {
-                csv::write_angles(scene, &result.tally, d, &out_dir.join(format!("{}.csv", d.name)))?;
+                csv::write_angles(
+                    scene,
+                    &result.tally,
+                    d,
+                    &out_dir.join(format!("{}.csv", d.name)),
+                )?;
             }
             crate::tally::DetectorSpec::SurfaceSpectrum { .. } => {}
         }

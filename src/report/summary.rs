@@ -80,7 +80,11 @@ pub struct DetectorSummary {
 }
 
 fn xyz_of(t: [f64; COMPONENTS]) -> Xyz {
-    Xyz { x: t[1], y: t[2], z: t[3] }
+    Xyz {
+        x: t[1],
+        y: t[2],
+        z: t[3],
+    }
 }
 
 fn rgb_of(t: [f64; COMPONENTS]) -> [f64; 3] {
@@ -114,31 +118,72 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
     let n = t.photons.max(1) as f64;
     let mut detectors = BTreeMap::new();
     for d in &scene.layout.detectors {
-        let f = scene.figures.index(&d.name).expect("every detector has a figure");
-        let (p, pse) = t.figures.derived(f, |v| Some(v[0])).unwrap_or((0.0, f64::NAN));
+        let f = scene
+            .figures
+            .index(&d.name)
+            .expect("every detector has a figure");
+        let (p, pse) = t
+            .figures
+            .derived(f, |v| Some(v[0]))
+            .unwrap_or((0.0, f64::NAN));
         let kind = match d.spec {
             crate::tally::DetectorSpec::SurfaceMap { .. } => "surface_map",
             crate::tally::DetectorSpec::SurfaceSpectrum { .. } => "surface_spectrum",
             crate::tally::DetectorSpec::EscapeAngle { .. } => "escape_angle",
         };
-        detectors.insert(d.name.clone(), DetectorSummary { kind, power_w: p, power_w_std_error: pse, xy: xyz_of(t.figures.total(f)).chromaticity() });
+        detectors.insert(
+            d.name.clone(),
+            DetectorSummary {
+                kind,
+                power_w: p,
+                power_w_std_error: pse,
+                xy: xyz_of(t.figures.total(f)).chromaticity(),
+            },
+        );
     }
     let central = scene.colour.as_ref().and_then(|zone| {
         let f = scene.figures.index("central")?;
         let fc = figure_colour(t, f)?;
         let total = t.figures.total(f);
-        let pixels = scene.figures.members.iter().filter(|m| m.contains(&(f as u32))).count();
+        let pixels = scene
+            .figures
+            .members
+            .iter()
+            .filter(|m| m.contains(&(f as u32)))
+            .count();
         let slot = &scene.layout.detectors[zone.detector];
         let area_mm2 = match slot.spec {
-            crate::tally::DetectorSpec::SurfaceMap { nx, ny, x0, x1, y0, y1, .. } => pixels as f64 * (x1 - x0) * (y1 - y0) / (nx * ny) as f64,
+            crate::tally::DetectorSpec::SurfaceMap {
+                nx,
+                ny,
+                x0,
+                x1,
+                y0,
+                y1,
+                ..
+            } => pixels as f64 * (x1 - x0) * (y1 - y0) / (nx * ny) as f64,
             _ => f64::NAN,
         };
         let scale = KM_LM_PER_W / area_mm2;
         let rgb = rgb_of(total).map(|v| v * scale);
-        let (d, dse) = t.figures.derived(f, |v| deviation_from_white(rgb_of(v))).unwrap_or((f64::NAN, f64::NAN));
-        Some(ZoneColour { rgb_linear: rgb, xy: fc.xy, xy_std_error: fc.xy_std_error, d, d_std_error: dse, power_w: fc.power_w, area_mm2 })
+        let (d, dse) = t
+            .figures
+            .derived(f, |v| deviation_from_white(rgb_of(v)))
+            .unwrap_or((f64::NAN, f64::NAN));
+        Some(ZoneColour {
+            rgb_linear: rgb,
+            xy: fc.xy,
+            xy_std_error: fc.xy_std_error,
+            d,
+            d_std_error: dse,
+            power_w: fc.power_w,
+            area_mm2,
+        })
     });
-    let total = scene.figures.index("escaped").and_then(|f| figure_colour(t, f));
+    let total = scene
+        .figures
+        .index("escaped")
+        .and_then(|f| figure_colour(t, f));
     Summary {
         fluoray_version: env!("CARGO_PKG_VERSION"),
         scene: scene.name.clone(),
@@ -191,7 +236,12 @@ fn se(t: &RunTally, i: usize) -> f64 {
 pub fn relative_imbalance(t: &RunTally) -> f64 {
     let l = |x: LedgerTerm| t.ledger_sum[x as usize];
     let emitted = l(LedgerTerm::Emitted);
-    let out = l(LedgerTerm::Escaped) + l(LedgerTerm::Absorbed) + l(LedgerTerm::Heat) + l(LedgerTerm::RouletteKilled) - l(LedgerTerm::RouletteGained) + l(LedgerTerm::Lost)
+    let out = l(LedgerTerm::Escaped)
+        + l(LedgerTerm::Absorbed)
+        + l(LedgerTerm::Heat)
+        + l(LedgerTerm::RouletteKilled)
+        - l(LedgerTerm::RouletteGained)
+        + l(LedgerTerm::Lost)
         - l(LedgerTerm::ReweightGained)
         + l(LedgerTerm::ReweightLost);
     (emitted - out) / emitted

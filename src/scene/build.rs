@@ -24,7 +24,11 @@ const DEFAULT_BINS: usize = 64;
 pub fn build_scene(loaded: &LoadedConfig) -> Result<Scene, Error> {
     let file = loaded.path.display().to_string();
     build(loaded).map_err(|(field, msg)| {
-        Error::input(if field.is_empty() { format!("{file}: {msg}") } else { format!("{file}: {field}: {msg}") })
+        Error::input(if field.is_empty() {
+            format!("{file}: {msg}")
+        } else {
+            format!("{file}: {field}: {msg}")
+        })
     })
 }
 
@@ -74,12 +78,23 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
     // Spectra first: the grid is derived from the sources and the fluorescence.
     let mut source_fns = Vec::new();
     for (name, s) in &c.source {
-        source_fns.push(resolve(&format!("source.{name}.spectrum"), &s.spectrum, dir)?);
+        source_fns.push(resolve(
+            &format!("source.{name}.spectrum"),
+            &s.spectrum,
+            dir,
+        )?);
     }
     let mut range: Option<(f64, f64)> = None;
     for (f, (name, _)) in source_fns.iter().zip(&c.source) {
-        if f.significant_range().is_none() && c.grid.as_ref().is_none_or(|g| g.lo_nm.is_none() || g.hi_nm.is_none()) {
-            return fail(format!("source.{name}.spectrum"), "a constant spectrum has no range: set grid.lo_nm and grid.hi_nm");
+        if f.significant_range().is_none()
+            && c.grid
+                .as_ref()
+                .is_none_or(|g| g.lo_nm.is_none() || g.hi_nm.is_none())
+        {
+            return fail(
+                format!("source.{name}.spectrum"),
+                "a constant spectrum has no range: set grid.lo_nm and grid.hi_nm",
+            );
         }
         widen(&mut range, f.significant_range());
     }
@@ -90,17 +105,26 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                 YieldConfig::Parametric { parametric: p } => {
                     let half = 4.29 * p.emission_fwhm_nm / (8.0 * std::f64::consts::LN_2).sqrt();
                     let shift = p.peak_shift_per_nm.abs() * 100.0;
-                    Some((p.emission_peak_nm - half - shift, p.emission_peak_nm + half + shift))
+                    Some((
+                        p.emission_peak_nm - half - shift,
+                        p.emission_peak_nm + half + shift,
+                    ))
                 }
                 YieldConfig::Csv(path) => {
                     let text = std::fs::read_to_string(dir.join(path)).map_err(|e| {
-                        (format!("body.{name}.phosphor.fluorescence.yield_matrix"), format!("{}: cannot read: {e}", dir.join(path).display()))
+                        (
+                            format!("body.{name}.phosphor.fluorescence.yield_matrix"),
+                            format!("{}: cannot read: {e}", dir.join(path).display()),
+                        )
                     })?;
                     csv_header_range(&text)
                 }
             };
             // emission cannot reach below the shortest exciting light (Stokes)
-            widen(&mut range, r.map(|(a, b)| (a.max(source_range.map_or(a, |s| s.0)), b)));
+            widen(
+                &mut range,
+                r.map(|(a, b)| (a.max(source_range.map_or(a, |s| s.0)), b)),
+            );
         }
     }
     let grid = grid(c.grid.as_ref(), range)?;
@@ -116,8 +140,20 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
         let p = format!("body.{name}");
         let shape = body_shape(&p, b)?;
         media.push(body_medium(&p, b, &grid, dir)?);
-        world.spawn((Name { section: "body", name: name.clone() }, BodyShape { index: i as u16, shape: shape.clone() }));
-        bodies.push(Body { name: name.clone(), shape });
+        world.spawn((
+            Name {
+                section: "body",
+                name: name.clone(),
+            },
+            BodyShape {
+                index: i as u16,
+                shape: shape.clone(),
+            },
+        ));
+        bodies.push(Body {
+            name: name.clone(),
+            shape,
+        });
     }
     if bodies.len() >= u16::MAX as usize - 1 {
         return fail("body", "too many bodies");
@@ -133,13 +169,25 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
         let pos = finite3(&format!("{p}.position_mm"), s.position_mm)?;
         let planar = match s.shape {
             SurfaceShape::Rectangle => {
-                let sz = s.size_mm.ok_or((format!("{p}.size_mm"), "a rectangle needs size_mm = [x, y]".to_string()))?;
+                let sz = s.size_mm.ok_or((
+                    format!("{p}.size_mm"),
+                    "a rectangle needs size_mm = [x, y]".to_string(),
+                ))?;
                 positive(&format!("{p}.size_mm"), sz[0].min(sz[1]))?;
-                Planar::Rectangle { centre: pos, half: [sz[0] / 2.0, sz[1] / 2.0] }
+                Planar::Rectangle {
+                    centre: pos,
+                    half: [sz[0] / 2.0, sz[1] / 2.0],
+                }
             }
             SurfaceShape::Disc => {
-                let r = s.radius_mm.ok_or((format!("{p}.radius_mm"), "a disc needs radius_mm".to_string()))?;
-                Planar::Disc { centre: pos, radius: positive(&format!("{p}.radius_mm"), r)? }
+                let r = s.radius_mm.ok_or((
+                    format!("{p}.radius_mm"),
+                    "a disc needs radius_mm".to_string(),
+                ))?;
+                Planar::Disc {
+                    centre: pos,
+                    radius: positive(&format!("{p}.radius_mm"), r)?,
+                }
             }
             SurfaceShape::Plane => Planar::Plane { z: pos.z },
         };
@@ -147,13 +195,31 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
             .bin_average(&grid)
             .map_err(|e| (format!("{p}.reflectance"), e))?;
         if let Some(r) = refl.iter().find(|r| **r > 1.0 + 1e-12) {
-            return fail(format!("{p}.reflectance"), format!("reaches {r}: a reflectance must be in [0, 1]"));
+            return fail(
+                format!("{p}.reflectance"),
+                format!("reaches {r}: a reflectance must be in [0, 1]"),
+            );
         }
-        world.spawn((Name { section: "surface", name: name.clone() }, SurfacePlane(planar.clone())));
-        surfaces.push(OpaqueSurface { name: name.clone(), planar, reflectance: refl, reflection: s.reflection, priority: s.priority });
+        world.spawn((
+            Name {
+                section: "surface",
+                name: name.clone(),
+            },
+            SurfacePlane(planar.clone()),
+        ));
+        surfaces.push(OpaqueSurface {
+            name: name.clone(),
+            planar,
+            reflectance: refl,
+            reflection: s.reflection,
+            priority: s.priority,
+        });
     }
     if let Some((s, b)) = entities::surfaces_inside_bodies(&world).first() {
-        return fail(s.clone(), format!("lies inside {b}: opaque surfaces must be in the surrounding medium"));
+        return fail(
+            s.clone(),
+            format!("lies inside {b}: opaque surfaces must be in the surrounding medium"),
+        );
     }
     surfaces.sort_by(|a, b| b.priority.cmp(&a.priority).then(a.name.cmp(&b.name)));
 
@@ -164,23 +230,41 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
         let pos = finite3(&format!("{p}.position_mm"), s.position_mm)?;
         let shape = match s.kind {
             SourceKind::Rectangle => {
-                let sz = s.size_mm.ok_or((format!("{p}.size_mm"), "a rectangle source needs size_mm = [x, y]".to_string()))?;
+                let sz = s.size_mm.ok_or((
+                    format!("{p}.size_mm"),
+                    "a rectangle source needs size_mm = [x, y]".to_string(),
+                ))?;
                 positive(&format!("{p}.size_mm"), sz[0].min(sz[1]))?;
-                SourceShape::Rectangle { centre: pos, half: [sz[0] / 2.0, sz[1] / 2.0] }
+                SourceShape::Rectangle {
+                    centre: pos,
+                    half: [sz[0] / 2.0, sz[1] / 2.0],
+                }
             }
             SourceKind::Pencil => {
-                let d = finite3(&format!("{p}.direction"), s.direction.unwrap_or([0.0, 0.0, 1.0]))?;
+                let d = finite3(
+                    &format!("{p}.direction"),
+                    s.direction.unwrap_or([0.0, 0.0, 1.0]),
+                )?;
                 if d.length() == 0.0 {
                     return fail(format!("{p}.direction"), "must not be zero");
                 }
-                SourceShape::Pencil { origin: pos, direction: d.normalize() }
+                SourceShape::Pencil {
+                    origin: pos,
+                    direction: d.normalize(),
+                }
             }
             SourceKind::Point => SourceShape::Point { origin: pos },
         };
         let power_bins = f.bin_power(&grid);
         let total: f64 = power_bins.iter().sum();
         if !(total > 0.0) {
-            return fail(format!("{p}.spectrum"), format!("has no power on the grid {:.1}-{:.1} nm", grid.lo_nm, grid.hi_nm));
+            return fail(
+                format!("{p}.spectrum"),
+                format!(
+                    "has no power on the grid {:.1}-{:.1} nm",
+                    grid.lo_nm, grid.hi_nm
+                ),
+            );
         }
         let spectrum: Vec<f64> = power_bins.iter().map(|x| x / total).collect();
         let power_w = match (s.power_w, s.luminous_flux_lm) {
@@ -189,30 +273,64 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                 positive(&format!("{p}.luminous_flux_lm"), lm)?;
                 let lm_per_w = cmf.luminous_flux_lm(&spectrum);
                 if !(lm_per_w > 0.0) {
-                    return fail(format!("{p}.luminous_flux_lm"), "the spectrum is invisible (V = 0): give power_w");
+                    return fail(
+                        format!("{p}.luminous_flux_lm"),
+                        "the spectrum is invisible (V = 0): give power_w",
+                    );
                 }
                 lm / lm_per_w
             }
             _ => return fail(&p, "give exactly one of power_w and luminous_flux_lm"),
         };
         let mut acc = 0.0;
-        let spectrum_cdf = spectrum.iter().map(|x| { acc += x; acc }).collect();
-        world.spawn((Name { section: "source", name: name.clone() }, EmitterOrigin(pos)));
-        sources.push(Source { name: name.clone(), shape, power_w, spectrum, spectrum_cdf, region: 0 });
+        let spectrum_cdf = spectrum
+            .iter()
+            .map(|x| {
+                acc += x;
+                acc
+            })
+            .collect();
+        world.spawn((
+            Name {
+                section: "source",
+                name: name.clone(),
+            },
+            EmitterOrigin(pos),
+        ));
+        sources.push(Source {
+            name: name.clone(),
+            shape,
+            power_w,
+            spectrum,
+            spectrum_cdf,
+            region: 0,
+        });
     }
     let regions = entities::emitter_regions(&world).map_err(|e| (String::new(), e))?;
     for (name, region) in regions {
-        let s = sources.iter_mut().find(|s| s.name == name).expect("spawned from sources");
+        let s = sources
+            .iter_mut()
+            .find(|s| s.name == name)
+            .expect("spawned from sources");
         s.region = region.map_or(0, |b| b + 1);
     }
     let total_power_w: f64 = sources.iter().map(|s| s.power_w).sum();
     let mut acc = 0.0;
-    let source_cdf = sources.iter().map(|s| { acc += s.power_w / total_power_w; acc }).collect();
+    let source_cdf = sources
+        .iter()
+        .map(|s| {
+            acc += s.power_w / total_power_w;
+            acc
+        })
+        .collect();
 
     // Detectors and figures.
     let mut specs = Vec::new();
     for (name, d) in &c.detector {
-        specs.push((name.clone(), detector(&format!("detector.{name}"), d, &bodies)?));
+        specs.push((
+            name.clone(),
+            detector(&format!("detector.{name}"), d, &bodies)?,
+        ));
     }
     let layout = TallyLayout::new(grid.bins, specs);
     let mut figures = FigureSet::new(layout.blocks);
@@ -223,20 +341,39 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
         figures.add(&d.name, d.first_block..d.first_block + d.blocks);
         if let DetectorSpec::EscapeAngle { bins } = d.spec {
             for a in 0..bins {
-                figures.add(&format!("{}[{a}]", d.name), std::iter::once(d.first_block + a));
+                figures.add(
+                    &format!("{}[{a}]", d.name),
+                    std::iter::once(d.first_block + a),
+                );
             }
         }
     }
     let colour = match &c.colour {
         None => None,
         Some(cz) => {
-            let (di, slot) = layout
-                .detector(&cz.map)
-                .ok_or(("colour.map".to_string(), format!("= '{}': no such detector", cz.map)))?;
-            let DetectorSpec::SurfaceMap { nx, ny, x0, x1, y0, y1, .. } = slot.spec else {
-                return fail("colour.map", format!("= '{}': must name a surface_map detector", cz.map));
+            let (di, slot) = layout.detector(&cz.map).ok_or((
+                "colour.map".to_string(),
+                format!("= '{}': no such detector", cz.map),
+            ))?;
+            let DetectorSpec::SurfaceMap {
+                nx,
+                ny,
+                x0,
+                x1,
+                y0,
+                y1,
+                ..
+            } = slot.spec
+            else {
+                return fail(
+                    "colour.map",
+                    format!("= '{}': must name a surface_map detector", cz.map),
+                );
             };
-            positive("colour.zone_size_mm", cz.zone_size_mm[0].min(cz.zone_size_mm[1]))?;
+            positive(
+                "colour.zone_size_mm",
+                cz.zone_size_mm[0].min(cz.zone_size_mm[1]),
+            )?;
             let (dx, dy) = ((x1 - x0) / nx as f64, (y1 - y0) / ny as f64);
             let inside: Vec<usize> = (0..ny)
                 .flat_map(|iy| (0..nx).map(move |ix| (ix, iy)))
@@ -248,10 +385,17 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                 .map(|(ix, iy)| slot.first_block + iy * nx + ix)
                 .collect();
             if inside.is_empty() {
-                return fail("colour.zone_size_mm", "the central zone holds no pixel centre of the map");
+                return fail(
+                    "colour.zone_size_mm",
+                    "the central zone holds no pixel centre of the map",
+                );
             }
             figures.add("central", inside.into_iter());
-            Some(ColourZone { detector: di, centre_mm: cz.zone_centre_mm, size_mm: cz.zone_size_mm })
+            Some(ColourZone {
+                detector: di,
+                centre_mm: cz.zone_centre_mm,
+                size_mm: cz.zone_size_mm,
+            })
         }
     };
 
@@ -286,13 +430,22 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, Fail> {
         return fail("run.photons", "= 0: trace at least one photon");
     }
     if r.batch_size == 0 || r.batch_size > 1 << 20 {
-        return fail("run.batch_size", format!("= {}: must be in 1..=1048576", r.batch_size));
+        return fail(
+            "run.batch_size",
+            format!("= {}: must be in 1..=1048576", r.batch_size),
+        );
     }
     if !(r.roulette_weight >= 0.0 && r.roulette_weight < 1.0) {
-        return fail("run.roulette_weight", format!("= {}: must be in [0, 1)", r.roulette_weight));
+        return fail(
+            "run.roulette_weight",
+            format!("= {}: must be in [0, 1)", r.roulette_weight),
+        );
     }
     if !(r.roulette_survival > 0.0 && r.roulette_survival <= 1.0) {
-        return fail("run.roulette_survival", format!("= {}: must be in (0, 1]", r.roulette_survival));
+        return fail(
+            "run.roulette_survival",
+            format!("= {}: must be in (0, 1]", r.roulette_survival),
+        );
     }
     if r.max_bounces == 0 {
         return fail("run.max_bounces", "= 0: must be at least 1");
@@ -309,7 +462,9 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, Fail> {
 }
 
 fn grid(g: Option<&GridConfig>, range: Option<(f64, f64)>) -> Result<SpectralGrid, Fail> {
-    let (mut lo, mut hi) = range.map(|(a, b)| ((a / 5.0).floor() * 5.0, (b / 5.0).ceil() * 5.0)).unwrap_or((380.0, 780.0));
+    let (mut lo, mut hi) = range
+        .map(|(a, b)| ((a / 5.0).floor() * 5.0, (b / 5.0).ceil() * 5.0))
+        .unwrap_or((380.0, 780.0));
     lo = lo.max(1.0);
     let mut bins = DEFAULT_BINS;
     if let Some(g) = g {
@@ -322,26 +477,51 @@ fn grid(g: Option<&GridConfig>, range: Option<(f64, f64)>) -> Result<SpectralGri
 
 /// Emission wavelength range of a CSV excitation-emission matrix (its header).
 fn csv_header_range(text: &str) -> Option<(f64, f64)> {
-    let header = text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#'))?;
-    let v: Vec<f64> = header.split(',').skip(1).filter_map(|c| c.trim().parse().ok()).collect();
+    let header = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))?;
+    let v: Vec<f64> = header
+        .split(',')
+        .skip(1)
+        .filter_map(|c| c.trim().parse().ok())
+        .collect();
     Some((*v.first()?, *v.last()?))
 }
 
 fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, Fail> {
     let (z0, z1) = (b.z_min_mm, b.z_max_mm);
     if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
-        return fail(format!("{p}.z_max_mm"), format!("= {z1}: must be above z_min_mm = {z0}"));
+        return fail(
+            format!("{p}.z_max_mm"),
+            format!("= {z1}: must be above z_min_mm = {z0}"),
+        );
     }
     let [cx, cy] = b.centre_mm;
     Ok(match b.shape {
         ShapeKind::Box => {
-            let s = b.size_mm.ok_or((format!("{p}.size_mm"), "a box needs size_mm = [x, y]".to_string()))?;
+            let s = b.size_mm.ok_or((
+                format!("{p}.size_mm"),
+                "a box needs size_mm = [x, y]".to_string(),
+            ))?;
             positive(&format!("{p}.size_mm"), s[0].min(s[1]))?;
-            Shape::Box { min: DVec3::new(cx - s[0] / 2.0, cy - s[1] / 2.0, z0), max: DVec3::new(cx + s[0] / 2.0, cy + s[1] / 2.0, z1) }
+            Shape::Box {
+                min: DVec3::new(cx - s[0] / 2.0, cy - s[1] / 2.0, z0),
+                max: DVec3::new(cx + s[0] / 2.0, cy + s[1] / 2.0, z1),
+            }
         }
         ShapeKind::Cylinder => {
-            let r = b.radius_mm.ok_or((format!("{p}.radius_mm"), "a cylinder needs radius_mm".to_string()))?;
-            Shape::Cylinder { cx, cy, radius: positive(&format!("{p}.radius_mm"), r)?, z0, z1 }
+            let r = b.radius_mm.ok_or((
+                format!("{p}.radius_mm"),
+                "a cylinder needs radius_mm".to_string(),
+            ))?;
+            Shape::Cylinder {
+                cx,
+                cy,
+                radius: positive(&format!("{p}.radius_mm"), r)?,
+                z0,
+                z1,
+            }
         }
         ShapeKind::Slab => Shape::Slab { z0, z1 },
     })
@@ -350,21 +530,37 @@ fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, Fail> {
 fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Result<Medium, Fail> {
     let n = index(&format!("{p}.refractive_index"), b.refractive_index)?;
     let f = format!("{p}.absorption_per_mm");
-    let mu_a_binder = resolve(&f, &b.absorption_per_mm, dir)?.bin_average(grid).map_err(|e| (f, e))?;
+    let mu_a_binder = resolve(&f, &b.absorption_per_mm, dir)?
+        .bin_average(grid)
+        .map_err(|e| (f, e))?;
     let nb = grid.bins;
     let Some(ph) = &b.phosphor else {
-        return Ok(Medium::from_coefficients(n, &vec![0.0; nb], &vec![0.0; nb], &mu_a_binder, HenyeyGreenstein::new(0.0).expect("valid"), None));
+        return Ok(Medium::from_coefficients(
+            n,
+            &vec![0.0; nb],
+            &vec![0.0; nb],
+            &mu_a_binder,
+            HenyeyGreenstein::new(0.0).expect("valid"),
+            None,
+        ));
     };
     let q = format!("{p}.phosphor");
     let radius_mm = positive(&format!("{q}.diameter_um"), ph.diameter_um)? / 2000.0;
     index(&format!("{q}.refractive_index"), ph.refractive_index)?;
     let vf = ph.volume_fraction;
     if !(vf.is_finite() && (0.0..=MAX_VOLUME_FRACTION).contains(&vf)) {
-        return fail(format!("{q}.volume_fraction"), format!("= {vf}: must be in [0, {MAX_VOLUME_FRACTION}] (the densest packing of spheres)"));
+        return fail(
+            format!("{q}.volume_fraction"),
+            format!(
+                "= {vf}: must be in [0, {MAX_VOLUME_FRACTION}] (the densest packing of spheres)"
+            ),
+        );
     }
     let phase = HenyeyGreenstein::new(ph.g).map_err(|e| (format!("{q}.g"), e))?;
     let f = format!("{q}.absorption_per_mm");
-    let alpha = resolve(&f, &ph.absorption_per_mm, dir)?.bin_average(grid).map_err(|e| (f, e))?;
+    let alpha = resolve(&f, &ph.absorption_per_mm, dir)?
+        .bin_average(grid)
+        .map_err(|e| (f, e))?;
     let (mut mu_s, mut mu_a) = (vec![0.0; nb], vec![0.0; nb]);
     for k in 0..nb {
         let (s, a) = match ph.optics {
@@ -378,28 +574,55 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
         Some(fl) => {
             let r = format!("{q}.fluorescence");
             if !(0.0..=1.0).contains(&fl.quantum_yield) {
-                return fail(format!("{r}.quantum_yield"), format!("= {}: must be in [0, 1]", fl.quantum_yield));
+                return fail(
+                    format!("{r}.quantum_yield"),
+                    format!("= {}: must be in [0, 1]", fl.quantum_yield),
+                );
             }
             let m = match &fl.yield_matrix {
                 YieldConfig::Parametric { parametric } => {
-                    positive(&format!("{r}.yield_matrix.parametric.emission_fwhm_nm"), parametric.emission_fwhm_nm)?;
+                    positive(
+                        &format!("{r}.yield_matrix.parametric.emission_fwhm_nm"),
+                        parametric.emission_fwhm_nm,
+                    )?;
                     YieldMatrix::parametric(grid, parametric, fl.quantum_yield)
                 }
                 YieldConfig::Csv(path) => {
                     let full = dir.join(path);
-                    let text = std::fs::read_to_string(&full).map_err(|e| (format!("{r}.yield_matrix"), format!("{}: cannot read: {e}", full.display())))?;
-                    YieldMatrix::from_csv_text(grid, &text, &full.display().to_string(), fl.quantum_yield, fl.allow_anti_stokes)
+                    let text = std::fs::read_to_string(&full).map_err(|e| {
+                        (
+                            format!("{r}.yield_matrix"),
+                            format!("{}: cannot read: {e}", full.display()),
+                        )
+                    })?;
+                    YieldMatrix::from_csv_text(
+                        grid,
+                        &text,
+                        &full.display().to_string(),
+                        fl.quantum_yield,
+                        fl.allow_anti_stokes,
+                    )
                 }
             };
             Some(m.map_err(|e| (format!("{r}.yield_matrix"), e))?)
         }
     };
-    Ok(Medium::from_coefficients(n, &mu_s, &mu_a, &mu_a_binder, phase, fluorescence))
+    Ok(Medium::from_coefficients(
+        n,
+        &mu_s,
+        &mu_a,
+        &mu_a_binder,
+        phase,
+        fluorescence,
+    ))
 }
 
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, Fail> {
     let body_of = || -> Result<(u16, &Body), Fail> {
-        let name = d.body.as_ref().ok_or((format!("{p}.body"), "surface detectors name a body".to_string()))?;
+        let name = d.body.as_ref().ok_or((
+            format!("{p}.body"),
+            "surface detectors name a body".to_string(),
+        ))?;
         bodies
             .iter()
             .enumerate()
@@ -408,7 +631,10 @@ fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec
             .ok_or((format!("{p}.body"), format!("= '{name}': no such body")))
     };
     let face_of = |b: &Body| -> Result<FaceName, Fail> {
-        let f = d.face.ok_or((format!("{p}.face"), "surface detectors name a face: top, bottom or side".to_string()))?;
+        let f = d.face.ok_or((
+            format!("{p}.face"),
+            "surface detectors name a face: top, bottom or side".to_string(),
+        ))?;
         if f == FaceName::Side && matches!(b.shape, Shape::Slab { .. }) {
             return fail(format!("{p}.face"), "a slab has no side face");
         }
@@ -423,23 +649,44 @@ fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec
             }
             let (lo, hi) = b.shape.bounds();
             if !(lo.x.is_finite() && hi.x.is_finite()) {
-                return fail(format!("{p}.body"), "a slab is infinite: map a box or cylinder");
+                return fail(
+                    format!("{p}.body"),
+                    "a slab is infinite: map a box or cylinder",
+                );
             }
             let nx = d.nx.unwrap_or(64);
             let ny = d.ny.unwrap_or(nx);
             if !(1..=4096).contains(&nx) || !(1..=4096).contains(&ny) {
-                return fail(format!("{p}.nx"), format!("= {nx} x {ny}: map sides must be in 1..=4096"));
+                return fail(
+                    format!("{p}.nx"),
+                    format!("= {nx} x {ny}: map sides must be in 1..=4096"),
+                );
             }
-            DetectorSpec::SurfaceMap { body: bi, face, nx, ny, x0: lo.x, x1: hi.x, y0: lo.y, y1: hi.y }
+            DetectorSpec::SurfaceMap {
+                body: bi,
+                face,
+                nx,
+                ny,
+                x0: lo.x,
+                x1: hi.x,
+                y0: lo.y,
+                y1: hi.y,
+            }
         }
         DetectorKind::SurfaceSpectrum => {
             let (bi, b) = body_of()?;
-            DetectorSpec::SurfaceSpectrum { body: bi, face: face_of(b)? }
+            DetectorSpec::SurfaceSpectrum {
+                body: bi,
+                face: face_of(b)?,
+            }
         }
         DetectorKind::EscapeAngle => {
             let bins = d.bins.unwrap_or(18);
             if !(1..=3600).contains(&bins) {
-                return fail(format!("{p}.bins"), format!("= {bins}: must be in 1..=3600"));
+                return fail(
+                    format!("{p}.bins"),
+                    format!("= {bins}: must be in 1..=3600"),
+                );
             }
             DetectorSpec::EscapeAngle { bins }
         }

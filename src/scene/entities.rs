@@ -67,7 +67,11 @@ pub fn surfaces_inside_bodies(world: &hecs::World) -> Vec<(String, String)> {
         let (lo, hi) = sp.0.xy_bounds();
         for (bn, b) in world.query::<(&Name, &BodyShape)>().iter() {
             let (b0, b1) = b.shape.bounds();
-            if z > b0.z && z < b1.z && overlap_1d(lo[0], hi[0], b0.x, b1.x) && overlap_1d(lo[1], hi[1], b0.y, b1.y) {
+            if z > b0.z
+                && z < b1.z
+                && overlap_1d(lo[0], hi[0], b0.x, b1.x)
+                && overlap_1d(lo[1], hi[1], b0.y, b1.y)
+            {
                 out.push((sn.path(), bn.path()));
             }
         }
@@ -92,7 +96,11 @@ pub fn emitter_regions(world: &hecs::World) -> Result<Vec<(String, Option<u16>)>
                     b.shape.contains(inner)
                 };
                 if on_face {
-                    return Err(format!("{}: starts on the boundary of {}; move it off the face", n.path(), bn.path()));
+                    return Err(format!(
+                        "{}: starts on the boundary of {}; move it off the face",
+                        n.path(),
+                        bn.path()
+                    ));
                 }
             }
         }
@@ -108,13 +116,52 @@ mod tests {
     #[test]
     fn finds_overlaps_and_surfaces_inside() {
         let mut w = hecs::World::new();
-        let name = |n: &str| Name { section: "body", name: n.into() };
-        w.spawn((name("a"), BodyShape { index: 0, shape: Shape::Slab { z0: 0.0, z1: 1.0 } }));
-        w.spawn((name("b"), BodyShape { index: 1, shape: Shape::Cylinder { cx: 0.0, cy: 0.0, radius: 1.0, z0: 0.5, z1: 2.0 } }));
-        w.spawn((name("c"), BodyShape { index: 2, shape: Shape::Cylinder { cx: 0.0, cy: 0.0, radius: 1.0, z0: 2.0, z1: 3.0 } }));
+        let name = |n: &str| Name {
+            section: "body",
+            name: n.into(),
+        };
+        w.spawn((
+            name("a"),
+            BodyShape {
+                index: 0,
+                shape: Shape::Slab { z0: 0.0, z1: 1.0 },
+            },
+        ));
+        w.spawn((
+            name("b"),
+            BodyShape {
+                index: 1,
+                shape: Shape::Cylinder {
+                    cx: 0.0,
+                    cy: 0.0,
+                    radius: 1.0,
+                    z0: 0.5,
+                    z1: 2.0,
+                },
+            },
+        ));
+        w.spawn((
+            name("c"),
+            BodyShape {
+                index: 2,
+                shape: Shape::Cylinder {
+                    cx: 0.0,
+                    cy: 0.0,
+                    radius: 1.0,
+                    z0: 2.0,
+                    z1: 3.0,
+                },
+            },
+        ));
         let o = overlapping_bodies(&w);
         assert_eq!(o, vec![("body.a".to_string(), "body.b".to_string())]);
-        w.spawn((Name { section: "surface", name: "s".into() }, SurfacePlane(Planar::Plane { z: 0.5 })));
+        w.spawn((
+            Name {
+                section: "surface",
+                name: "s".into(),
+            },
+            SurfacePlane(Planar::Plane { z: 0.5 }),
+        ));
         assert_eq!(surfaces_inside_bodies(&w).len(), 2);
     }
 }

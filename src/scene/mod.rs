@@ -13,11 +13,11 @@ pub use build::build_scene;
 pub use source::{Source, SourceShape};
 pub use surface::OpaqueSurface;
 
+use crate::colour::BinnedCmf;
 use crate::config::{Estimator, FaceName};
 use crate::geometry::Shape;
 use crate::medium::Medium;
 use crate::spectrum::SpectralGrid;
-use crate::colour::BinnedCmf;
 use crate::tally::{FigureSet, TallyLayout};
 use serde::Serialize;
 

@@ -69,7 +69,11 @@ impl SpectralFn {
     pub fn bin_average(&self, grid: &SpectralGrid) -> Result<Vec<f64>, String> {
         match self {
             SpectralFn::Table(t) => bin_averages(t, grid),
-            other => Ok(other.bin_power(grid).into_iter().map(|p| p / grid.width_nm()).collect()),
+            other => Ok(other
+                .bin_power(grid)
+                .into_iter()
+                .map(|p| p / grid.width_nm())
+                .collect()),
         }
     }
 
@@ -101,10 +105,15 @@ mod tests {
 
     #[test]
     fn gaussian_power_is_its_area() {
-        let g = SpectralFn::Gaussian(GaussianBand { peak_nm: 455.0, fwhm_nm: 22.0, peak: 2.0 });
+        let g = SpectralFn::Gaussian(GaussianBand {
+            peak_nm: 455.0,
+            fwhm_nm: 22.0,
+            peak: 2.0,
+        });
         let grid = SpectralGrid::new(380.0, 780.0, 64).unwrap();
         let p: f64 = g.bin_power(&grid).iter().sum();
-        let area = 2.0 * 22.0 / (8.0 * std::f64::consts::LN_2).sqrt() * (2.0 * std::f64::consts::PI).sqrt();
+        let area = 2.0 * 22.0 / (8.0 * std::f64::consts::LN_2).sqrt()
+            * (2.0 * std::f64::consts::PI).sqrt();
         assert!((p / area - 1.0).abs() < 1e-6, "{p} vs {area}");
     }
 }

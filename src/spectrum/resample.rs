@@ -23,7 +23,10 @@ pub fn bin_averages(table: &Tabulated, grid: &SpectralGrid) -> Result<Vec<f64>, 
         ));
     }
     let w = grid.width_nm();
-    Ok(bin_integrals(table, grid).into_iter().map(|p| p / w).collect())
+    Ok(bin_integrals(table, grid)
+        .into_iter()
+        .map(|p| p / w)
+        .collect())
 }
 
 #[cfg(test)]
@@ -45,7 +48,10 @@ mod tests {
     fn averages_need_coverage() {
         let t = Tabulated::new(vec![400.0, 700.0], vec![2.0, 2.0]).unwrap();
         let g = SpectralGrid::new(400.0, 700.0, 10).unwrap();
-        assert!(bin_averages(&t, &g).unwrap().iter().all(|v| (v - 2.0).abs() < 1e-12));
+        assert!(bin_averages(&t, &g)
+            .unwrap()
+            .iter()
+            .all(|v| (v - 2.0).abs() < 1e-12));
         let g = SpectralGrid::new(380.0, 700.0, 10).unwrap();
         assert!(bin_averages(&t, &g).unwrap_err().contains("380"));
     }

@@ -82,7 +82,10 @@ impl Tabulated {
         if lambda_nm < self.lo_nm() || lambda_nm > self.hi_nm() {
             return 0.0;
         }
-        let i = self.nm.partition_point(|&x| x <= lambda_nm).clamp(1, self.nm.len() - 1);
+        let i = self
+            .nm
+            .partition_point(|&x| x <= lambda_nm)
+            .clamp(1, self.nm.len() - 1);
         let (x0, x1) = (self.nm[i - 1], self.nm[i]);
         let t = (lambda_nm - x0) / (x1 - x0);
         self.value[i - 1] + t * (self.value[i] - self.value[i - 1])

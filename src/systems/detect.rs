@@ -24,7 +24,8 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
                 for d in &scene.layout.detectors {
                     if let DetectorSpec::EscapeAngle { bins } = d.spec {
                         let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
-                        let b = ((theta / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
+                        let b =
+                            ((theta / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
                         tally.add(d.first_block + b, row);
                     }
                 }
@@ -32,11 +33,28 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
             ExitKind::Face { body, face } => {
                 for d in &scene.layout.detectors {
                     match d.spec {
-                        DetectorSpec::SurfaceSpectrum { body: b, face: f } if b == body && f == face => tally.add(d.first_block, row),
-                        DetectorSpec::SurfaceMap { body: b, face: f, nx, ny, x0, x1, y0, y1 } if b == body && f == face => {
+                        DetectorSpec::SurfaceSpectrum { body: b, face: f }
+                            if b == body && f == face =>
+                        {
+                            tally.add(d.first_block, row)
+                        }
+                        DetectorSpec::SurfaceMap {
+                            body: b,
+                            face: f,
+                            nx,
+                            ny,
+                            x0,
+                            x1,
+                            y0,
+                            y1,
+                        } if b == body && f == face => {
                             let p = exits.pos[r];
-                            let ix = (((p.x - x0) / (x1 - x0) * nx as f64).floor().max(0.0) as usize).min(nx - 1);
-                            let iy = (((p.y - y0) / (y1 - y0) * ny as f64).floor().max(0.0) as usize).min(ny - 1);
+                            let ix = (((p.x - x0) / (x1 - x0) * nx as f64).floor().max(0.0)
+                                as usize)
+                                .min(nx - 1);
+                            let iy = (((p.y - y0) / (y1 - y0) * ny as f64).floor().max(0.0)
+                                as usize)
+                                .min(ny - 1);
                             tally.add(d.first_block + iy * nx + ix, row);
                         }
                         _ => {}

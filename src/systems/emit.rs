@@ -11,18 +11,29 @@ use glam::DVec3;
 
 /// Fill `batch` with `count` new photons of weight `weight_w` drawn from its own stream.
 /// The emitted power and spectrum go to `ledger` and `emitted`.
-pub fn emit(batch: &mut PhotonBatch, scene: &Scene, count: usize, weight_w: f64, ledger: &mut BatchLedger, emitted: &mut [f64]) {
+pub fn emit(
+    batch: &mut PhotonBatch,
+    scene: &Scene,
+    count: usize,
+    weight_w: f64,
+    ledger: &mut BatchLedger,
+    emitted: &mut [f64],
+) {
     let nb = scene.grid.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     for _ in 0..count {
         let rng: &mut BatchRng = &mut batch.rng;
         let u = rng.uniform();
-        let si = scene.source_cdf.partition_point(|&c| c < u).min(scene.sources.len() - 1);
+        let si = scene
+            .source_cdf
+            .partition_point(|&c| c < u)
+            .min(scene.sources.len() - 1);
         let src = &scene.sources[si];
         let (pos, dir) = match src.shape {
             SourceShape::Rectangle { centre, half } => {
                 let (a, b) = (rng.uniform(), rng.uniform());
-                let p = centre + DVec3::new((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1], 0.0);
+                let p =
+                    centre + DVec3::new((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1], 0.0);
                 (p, sample_lambertian(DVec3::Z, rng))
             }
             SourceShape::Pencil { origin, direction } => (origin, direction),

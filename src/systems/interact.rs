@@ -11,7 +11,12 @@ use crate::photon::{Fate, PhotonBatch};
 use crate::scene::Scene;
 
 /// Scatter or re-emit every collided photon.
-pub fn interact(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger, scratch: &mut Vec<f64>) {
+pub fn interact(
+    batch: &mut PhotonBatch,
+    scene: &Scene,
+    ledger: &mut BatchLedger,
+    scratch: &mut Vec<f64>,
+) {
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     scratch.resize(nb, 0.0);
@@ -29,7 +34,11 @@ pub fn interact(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger
             let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
             if u < a {
                 true
-            } else if u < a + b && m.fluorescence.as_ref().is_some_and(|f| f.quantum_yield[k] > 0.0) {
+            } else if u < a + b
+                && m.fluorescence
+                    .as_ref()
+                    .is_some_and(|f| f.quantum_yield[k] > 0.0)
+            {
                 let fl = m.fluorescence.as_ref().expect("checked");
                 let j = fl.sample_emission_bin(k, batch.rng.uniform());
                 let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
@@ -72,7 +81,10 @@ pub fn interact(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger
                 }
                 true
             } else {
-                let fl = m.fluorescence.as_ref().expect("f_pow > 0 needs fluorescence");
+                let fl = m
+                    .fluorescence
+                    .as_ref()
+                    .expect("f_pow > 0 needs fluorescence");
                 scratch.fill(0.0);
                 for k in 0..nb {
                     let a = row[k] * m.phosphor_albedo[k];
@@ -97,6 +109,13 @@ pub fn interact(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger
         };
         batch.scatters[i] += 1;
         batch.events[i] += 1;
-        batch.fate[i] = roulette(&mut batch.weight[i], batch.initial_weight[i], batch.events[i], &scene.run, &mut batch.rng, ledger);
+        batch.fate[i] = roulette(
+            &mut batch.weight[i],
+            batch.initial_weight[i],
+            batch.events[i],
+            &scene.run,
+            &mut batch.rng,
+            ledger,
+        );
     }
 }

@@ -30,7 +30,14 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
                 let w = batch.weight[i];
                 ledger.escaped_w += w;
                 ledger.escaped_photons += super::photon_rate(w, batch.row(i), &scene.lambda_nm);
-                exits.push(ExitKind::Escape, batch.pos[i], d, batch.scatters[i] > 0, w, &batch.spectrum[i * nb..(i + 1) * nb]);
+                exits.push(
+                    ExitKind::Escape,
+                    batch.pos[i],
+                    d,
+                    batch.scatters[i] > 0,
+                    w,
+                    &batch.spectrum[i * nb..(i + 1) * nb],
+                );
                 batch.fate[i] = Fate::Dead;
                 continue;
             }
@@ -38,13 +45,24 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
                 let n1 = scene.media[body as usize + 1].refractive_index;
                 let cos_i = d.dot(normal).clamp(0.0, 1.0);
                 let r = fresnel_unpolarised(cos_i, n1, n_world);
-                let refracted = if batch.rng.uniform() < r { None } else { snell(d, -normal, n1 / n_world) };
+                let refracted = if batch.rng.uniform() < r {
+                    None
+                } else {
+                    snell(d, -normal, n1 / n_world)
+                };
                 match refracted {
                     None => batch.dir[i] = reflect(d, normal),
                     Some(t) => {
                         batch.dir[i] = t;
                         batch.region[i] = WORLD;
-                        exits.push(ExitKind::Face { body, face }, batch.pos[i], t, batch.scatters[i] > 0, batch.weight[i], &batch.spectrum[i * nb..(i + 1) * nb]);
+                        exits.push(
+                            ExitKind::Face { body, face },
+                            batch.pos[i],
+                            t,
+                            batch.scatters[i] > 0,
+                            batch.weight[i],
+                            &batch.spectrum[i * nb..(i + 1) * nb],
+                        );
                     }
                 }
             }
@@ -52,7 +70,11 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
                 let n2 = scene.media[body as usize + 1].refractive_index;
                 let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
                 let r = fresnel_unpolarised(cos_i, n_world, n2);
-                let refracted = if batch.rng.uniform() < r { None } else { snell(d, normal, n_world / n2) };
+                let refracted = if batch.rng.uniform() < r {
+                    None
+                } else {
+                    snell(d, normal, n_world / n2)
+                };
                 match refracted {
                     None => batch.dir[i] = reflect(d, normal),
                     Some(t) => {
@@ -91,6 +113,13 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
             }
         }
         batch.events[i] += 1;
-        batch.fate[i] = roulette(&mut batch.weight[i], batch.initial_weight[i], batch.events[i], &scene.run, &mut batch.rng, &mut exits.ledger);
+        batch.fate[i] = roulette(
+            &mut batch.weight[i],
+            batch.initial_weight[i],
+            batch.events[i],
+            &scene.run,
+            &mut batch.rng,
+            &mut exits.ledger,
+        );
     }
 }

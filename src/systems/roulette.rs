@@ -8,7 +8,14 @@ use crate::scene::RunSettings;
 
 /// Apply roulette to one photon whose weight just changed; returns its fate.
 #[inline]
-pub fn roulette(weight: &mut f64, initial_weight: f64, events: u32, run: &RunSettings, rng: &mut BatchRng, ledger: &mut BatchLedger) -> Fate {
+pub fn roulette(
+    weight: &mut f64,
+    initial_weight: f64,
+    events: u32,
+    run: &RunSettings,
+    rng: &mut BatchRng,
+    ledger: &mut BatchLedger,
+) -> Fate {
     if events > run.max_bounces {
         ledger.lost_w += *weight;
         *weight = 0.0;

@@ -14,13 +14,27 @@ pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hi
     if region != WORLD {
         let body = region - 1;
         let h = scene.bodies[body as usize].shape.exit(p, d);
-        return (h.t, Hit::Exit { body, face: h.face, normal: h.normal });
+        return (
+            h.t,
+            Hit::Exit {
+                body,
+                face: h.face,
+                normal: h.normal,
+            },
+        );
     }
     let mut best = (f64::INFINITY, Hit::Escape);
     for (i, b) in scene.bodies.iter().enumerate() {
         if let Some(h) = b.shape.entry(p, d) {
             if h.t < best.0 {
-                best = (h.t, Hit::Enter { body: i as u16, face: h.face, normal: h.normal });
+                best = (
+                    h.t,
+                    Hit::Enter {
+                        body: i as u16,
+                        face: h.face,
+                        normal: h.normal,
+                    },
+                );
             }
         }
     }
@@ -62,9 +76,16 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
         let mu_bar = if mono {
             m.mu_t_per_mm[batch.bin[i] as usize]
         } else {
-            row.iter().zip(&m.mu_t_per_mm).map(|(s, mu)| s * mu).sum::<f64>()
+            row.iter()
+                .zip(&m.mu_t_per_mm)
+                .map(|(s, mu)| s * mu)
+                .sum::<f64>()
         };
-        let t = if mu_bar > 0.0 { -batch.rng.uniform_open0().ln() / mu_bar } else { f64::INFINITY };
+        let t = if mu_bar > 0.0 {
+            -batch.rng.uniform_open0().ln() / mu_bar
+        } else {
+            f64::INFINITY
+        };
         let collided = t < dist;
         if !collided && !dist.is_finite() {
             // flying parallel to a slab's faces in a clear bin: it never arrives anywhere

@@ -18,7 +18,10 @@ pub struct FigureSet {
 
 impl FigureSet {
     pub fn new(blocks: usize) -> Self {
-        Self { names: Vec::new(), members: vec![Vec::new(); blocks] }
+        Self {
+            names: Vec::new(),
+            members: vec![Vec::new(); blocks],
+        }
     }
 
     /// Add a figure over `blocks`; returns its index.
@@ -93,11 +96,17 @@ impl FigureGroups {
 
     /// A derived quantity of one figure's totals and its jackknife standard error (groups
     /// left out one at a time, totals rescaled to the full photon count).
-    pub fn derived(&self, f: usize, q: impl Fn([f64; COMPONENTS]) -> Option<f64>) -> Option<(f64, f64)> {
+    pub fn derived(
+        &self,
+        f: usize,
+        q: impl Fn([f64; COMPONENTS]) -> Option<f64>,
+    ) -> Option<(f64, f64)> {
         let total = self.total(f);
         let value = q(total)?;
         let n: u64 = self.photons.iter().sum();
-        let used: Vec<usize> = (0..FIGURE_GROUPS).filter(|&g| self.photons[g] > 0).collect();
+        let used: Vec<usize> = (0..FIGURE_GROUPS)
+            .filter(|&g| self.photons[g] > 0)
+            .collect();
         if used.len() < 2 {
             return Some((value, f64::NAN));
         }

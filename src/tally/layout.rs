@@ -8,7 +8,16 @@ use serde::Serialize;
 pub enum DetectorSpec {
     /// Spectral map of light leaving `body` through `face`, over an nx x ny grid covering
     /// [x0, x1] x [y0, y1] mm.
-    SurfaceMap { body: u16, face: FaceName, nx: usize, ny: usize, x0: f64, x1: f64, y0: f64, y1: f64 },
+    SurfaceMap {
+        body: u16,
+        face: FaceName,
+        nx: usize,
+        ny: usize,
+        x0: f64,
+        x1: f64,
+        y0: f64,
+        y1: f64,
+    },
     /// Spectrum leaving `body` through `face`.
     SurfaceSpectrum { body: u16, face: FaceName },
     /// Spectrum leaving the scene per polar-angle bin (0-180 degrees from +z).
@@ -55,12 +64,21 @@ impl TallyLayout {
             .into_iter()
             .map(|(name, spec)| {
                 let blocks = spec.blocks();
-                let slot = DetectorSlot { name, spec, first_block: next, blocks };
+                let slot = DetectorSlot {
+                    name,
+                    spec,
+                    first_block: next,
+                    blocks,
+                };
                 next += blocks;
                 slot
             })
             .collect();
-        Self { bins, detectors, blocks: next }
+        Self {
+            bins,
+            detectors,
+            blocks: next,
+        }
     }
 
     pub fn cells(&self) -> usize {
@@ -68,6 +86,9 @@ impl TallyLayout {
     }
 
     pub fn detector(&self, name: &str) -> Option<(usize, &DetectorSlot)> {
-        self.detectors.iter().enumerate().find(|(_, d)| d.name == name)
+        self.detectors
+            .iter()
+            .enumerate()
+            .find(|(_, d)| d.name == name)
     }
 }

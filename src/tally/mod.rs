@@ -2,10 +2,10 @@
 //! totals with sums and sums of squares per batch, so every figure has a standard error
 //! (MCML's A and Ae). Tallies merge with `+=`.
 
-pub mod layout;
 pub mod figures;
+pub mod layout;
 pub mod moments;
 
-pub use layout::{DetectorSlot, DetectorSpec, TallyLayout};
 pub use figures::{FigureGroups, FigureSet, COMPONENTS, FIGURE_GROUPS};
+pub use layout::{DetectorSlot, DetectorSpec, TallyLayout};
 pub use moments::{BatchTally, Estimate, LedgerTerm, RunTally, LEDGER_TERMS};

@@ -181,11 +181,17 @@ impl RunTally {
         } else {
             f64::NAN
         };
-        Estimate { value: sum, std_error: var.sqrt() }
+        Estimate {
+            value: sum,
+            std_error: var.sqrt(),
+        }
     }
 
     pub fn ledger(&self, t: LedgerTerm) -> Estimate {
-        self.estimate(self.ledger_sum[t as usize], self.ledger_sum_sq_per_n[t as usize])
+        self.estimate(
+            self.ledger_sum[t as usize],
+            self.ledger_sum_sq_per_n[t as usize],
+        )
     }
 
     pub fn cell(&self, i: usize) -> Estimate {
@@ -233,7 +239,12 @@ mod tests {
         let n = (per_batch * batches) as f64;
         let expected_se = (n * p * (1.0 - p)).sqrt();
         // the SE estimate from 400 batches is good to ~ 1/sqrt(2*400) = 3.5 %
-        assert!((e.std_error / expected_se - 1.0).abs() < 4.0 * 0.035, "{} vs {}", e.std_error, expected_se);
+        assert!(
+            (e.std_error / expected_se - 1.0).abs() < 4.0 * 0.035,
+            "{} vs {}",
+            e.std_error,
+            expected_se
+        );
         assert!(((e.value - n * p) / expected_se).abs() < 4.0);
     }
 }
