@@ -15,6 +15,11 @@
 //! Systems are plain functions over batch columns (`systems`); the driver that chains them
 //! is in `pipeline`; physics lives in `medium`, `optics`, `fluorescence`, `colour`.
 
+// `!(x > 0.0)` is how the checks reject NaN along with non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Per-bin loops index several parallel columns at once; iterator zips would hide that.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cli;
 pub mod colour;
 pub mod config;

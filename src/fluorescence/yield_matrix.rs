@@ -174,11 +174,17 @@ impl YieldMatrix {
                     ));
                 }
             }
+            let row = Tabulated::new(em_nm.clone(), v[1..].to_vec())
+                .map_err(|e| format!("{origin}: line {ln}: {e}"))?;
+            let qy_row = qy * row.integral(row.lo_nm(), row.hi_nm());
+            if qy_row > 1.0 + 1e-9 {
+                return Err(format!(
+                    "{origin}: line {ln}: quantum yield {qy_row:.6} > 1 at excitation {} nm (more photons out than in)",
+                    v[0]
+                ));
+            }
             ex_nm.push(v[0]);
-            rows.push(
-                Tabulated::new(em_nm.clone(), v[1..].to_vec())
-                    .map_err(|e| format!("{origin}: line {ln}: {e}"))?,
-            );
+            rows.push(row);
         }
         if rows.is_empty() {
             return Err(format!("{origin}: no excitation rows"));

@@ -1,0 +1,67 @@
+//! Helpers shared by the whole-run tests: scenes from TOML text, runs, figures with errors.
+#![allow(dead_code)]
+
+use fluoray::pipeline::{driver::batch_count, run_pipeline, RunResult};
+use fluoray::scene::Scene;
+use fluoray::tally::layout::BLOCK_EMITTED;
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+/// The repository's configs/ directory.
+pub fn configs() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs")
+}
+
+/// Build a scene from TOML text (data files resolve against configs/).
+pub fn scene_from_toml(text: &str, overrides: &[&str]) -> Result<Scene, fluoray::Error> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    // data paths in test scenes are written relative to configs/
+    let text = text.replace("@CONFIGS@", &configs().display().to_string());
+    std::fs::write(&path, text).unwrap();
+    let ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    fluoray::cli::run::load_scene(&path, &ov)
+}
+
+pub fn led(overrides: &[&str]) -> Scene {
+    let ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    fluoray::cli::run::load_scene(&configs().join("led_white.toml"), &ov)
+        .expect("LED config builds")
+}
+
+pub fn run(scene: &Scene, threads: usize) -> RunResult {
+    let stop = AtomicBool::new(false);
+    let n = batch_count(scene.run.photons, scene.run.batch_size);
+    run_pipeline(scene, threads, 0..n, &stop, &|_| {})
+}
+
+/// Power (W) and its standard error of a named figure.
+pub fn figure_power(scene: &Scene, r: &RunResult, name: &str) -> (f64, f64) {
+    let f = scene
+        .figures
+        .index(name)
+        .unwrap_or_else(|| panic!("no figure {name}"));
+    r.tally.figures.derived(f, |v| Some(v[0])).unwrap()
+}
+
+/// Emitted power per bin.
+pub fn emitted_spectrum(scene: &Scene, r: &RunResult) -> Vec<f64> {
+    let nb = scene.grid.bins;
+    r.tally.sum[BLOCK_EMITTED * nb..(BLOCK_EMITTED + 1) * nb].to_vec()
+}
+
+/// Block `b`'s spectrum.
+pub fn block(scene: &Scene, r: &RunResult, b: usize) -> Vec<f64> {
+    let nb = scene.grid.bins;
+    r.tally.sum[b * nb..(b + 1) * nb].to_vec()
+}
+
+/// A pencil beam, Gaussian at 500 nm, 1 W.
+pub const PENCIL_UP: &str = r#"
+[source.beam]
+kind = "pencil"
+position_mm = [0.0, 0.0, -1.0]
+direction = [0.0, 0.0, 1.0]
+power_w = 1.0
+spectrum = { gaussian = { peak_nm = 500.0, fwhm_nm = 20.0 } }
+"#;
