@@ -280,7 +280,7 @@ mod tests {
         assert!(YieldMatrix::new(&g, vec![0.6, 0.6, 0.0, 1.0], false)
             .unwrap_err()
             .contains("> 1"));
-        let csv = "ex\\em,400,500,600\n450,0.0,0.01,0.0\n";
+        let csv = "ex\\em,400,500,600\n450,0.01,0.01,0.0\n";
         assert!(YieldMatrix::from_csv_text(&g, csv, "e.csv", 1.0, false)
             .unwrap_err()
             .contains("anti-Stokes"));

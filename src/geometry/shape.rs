@@ -275,11 +275,14 @@ mod tests {
             min: DVec3::new(-1.0, -1.0, 0.0),
             max: DVec3::new(1.0, 1.0, 1.0),
         };
-        let d = DVec3::new(1.0, 0.0, 1.0).normalize();
-        let h = b.entry(DVec3::new(-2.0, 0.0, 0.0), d).unwrap();
+        let d = DVec3::new(1.0, 0.0, 0.2).normalize();
+        let h = b.entry(DVec3::new(-2.0, 0.0, 0.1), d).unwrap();
         assert_eq!(h.face, FaceName::Side);
         assert_eq!(h.normal, DVec3::NEG_X);
-        let e = b.exit(DVec3::new(0.0, 0.0, 0.5), d);
+        let e = b.exit(
+            DVec3::new(0.0, 0.0, 0.5),
+            DVec3::new(0.2, 0.0, 1.0).normalize(),
+        );
         assert_eq!(e.face, FaceName::Top);
         let s = Shape::Slab { z0: 0.0, z1: 0.2 };
         assert!(s.entry(DVec3::new(5.0, 5.0, -1.0), DVec3::X).is_none());

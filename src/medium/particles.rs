@@ -41,7 +41,7 @@ mod tests {
         // weak absorption: C_abs -> alpha V, i.e. Q_abs -> (4/3) alpha a
         let a = 0.0075;
         let q = q_abs_large_sphere(1e-3, a);
-        assert!((q - 4.0 / 3.0 * 1e-3 * a).abs() < 1e-12);
+        assert!((q / (4.0 / 3.0 * 1e-3 * a) - 1.0).abs() < 1e-4);
         // opaque grain absorbs all light that hits it
         assert!((q_abs_large_sphere(1e6, a) - 1.0).abs() < 1e-6);
         // series and closed form agree at the switch

@@ -162,6 +162,10 @@ mod tests {
             },
             SurfacePlane(Planar::Plane { z: 0.5 }),
         ));
-        assert_eq!(surfaces_inside_bodies(&w).len(), 2);
+        // inside the slab; on the cylinder's bottom face is not inside
+        assert_eq!(
+            surfaces_inside_bodies(&w),
+            vec![("surface.s".to_string(), "body.a".to_string())]
+        );
     }
 }

@@ -22,7 +22,7 @@ pub fn interact(
     scratch.resize(nb, 0.0);
     for i in 0..batch.len() {
         if batch.fate[i] != Fate::Collided {
-            continue;
+            return;
         }
         ledger.collisions += 1.0;
         let m = &scene.media[batch.region[i] as usize];
@@ -52,7 +52,7 @@ pub fn interact(
                 ledger.heat_w += w;
                 batch.weight[i] = 0.0;
                 batch.fate[i] = Fate::Dead;
-                continue;
+                return;
             }
         } else {
             let (mut s_pow, mut a_pow, mut c_pow, mut f_pow) = (0.0, 0.0, 0.0, 0.0);
@@ -72,12 +72,13 @@ pub fn interact(
             if !(kept > 0.0) {
                 batch.weight[i] = 0.0;
                 batch.fate[i] = Fate::Dead;
-                continue;
+                return;
             }
             batch.weight[i] = w * kept;
             if batch.rng.uniform() * kept < s_pow {
-                for k in 0..nb {
-                    row[k] *= m.scatter_albedo[k] / s_pow;
+                let inv = 1.0 / s_pow;
+                for (s, a) in row.iter_mut().zip(&m.scatter_albedo) {
+                    *s *= a * inv;
                 }
                 true
             } else {
@@ -96,8 +97,9 @@ pub fn interact(
                         *e += a * y;
                     }
                 }
+                let inv = 1.0 / f_pow;
                 for (s, e) in row.iter_mut().zip(scratch.iter()) {
-                    *s = e / f_pow;
+                    *s = e * inv;
                 }
                 false
             }

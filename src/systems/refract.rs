@@ -16,12 +16,19 @@ use glam::DVec3;
 
 /// Resolve every photon standing on a boundary.
 pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
+    for i in 0..batch.len() {
+        if batch.fate[i] == Fate::AtInterface {
+            cross(batch, i, scene, exits);
+        }
+    }
+}
+
+/// Photon `i` at its boundary: refract, reflect, be absorbed, or escape.
+#[inline]
+pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let nb = batch.bins;
     let n_world = scene.media[WORLD as usize].refractive_index;
-    for i in 0..batch.len() {
-        if batch.fate[i] != Fate::AtInterface {
-            continue;
-        }
+    {
         let d = batch.dir[i];
         let ledger: &mut BatchLedger = &mut exits.ledger;
         match batch.hit[i] {
@@ -39,7 +46,7 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
                     &batch.spectrum[i * nb..(i + 1) * nb],
                 );
                 batch.fate[i] = Fate::Dead;
-                continue;
+                return;
             }
             Hit::Exit { body, face, normal } => {
                 let n1 = scene.media[body as usize + 1].refractive_index;
@@ -96,7 +103,7 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
                 if !(kept > 0.0) {
                     batch.weight[i] = 0.0;
                     batch.fate[i] = Fate::Dead;
-                    continue;
+                    return;
                 }
                 for x in row.iter_mut() {
                     *x /= kept;

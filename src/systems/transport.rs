@@ -51,12 +51,19 @@ pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hi
 
 /// Move every propagating photon to its collision or boundary.
 pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger) {
+    for i in 0..batch.len() {
+        if batch.fate[i] == Fate::Propagating {
+            hop(batch, i, scene, ledger);
+        }
+    }
+}
+
+/// One free flight of photon `i` (MCML's hop).
+#[inline]
+pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    for i in 0..batch.len() {
-        if batch.fate[i] != Fate::Propagating {
-            continue;
-        }
+    {
         ledger.segments += 1.0;
         let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
         let (dist, hit) = next_boundary(scene, region, p, d);
@@ -64,17 +71,20 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
         if matches!(hit, Hit::Escape) {
             batch.fate[i] = Fate::AtInterface;
             batch.hit[i] = hit;
-            continue;
+            return;
         }
         if m.clear {
             batch.pos[i] = p + d * dist;
             batch.fate[i] = Fate::AtInterface;
             batch.hit[i] = hit;
-            continue;
+            return;
         }
         let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
         let mu_bar = if mono {
             m.mu_t_per_mm[batch.bin[i] as usize]
+        } else if m.grey {
+            // sum_k s_k mu = mu, since the row sums to one
+            m.mu_t_per_mm[0]
         } else {
             row.iter()
                 .zip(&m.mu_t_per_mm)
@@ -91,7 +101,7 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
             // flying parallel to a slab's faces in a clear bin: it never arrives anywhere
             ledger.lost_w += batch.weight[i];
             batch.fate[i] = Fate::Dead;
-            continue;
+            return;
         }
         let step = if collided { t } else { dist };
         batch.pos[i] = p + d * step;
@@ -102,7 +112,7 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
             batch.hit[i] = hit;
         }
         if mono || m.grey {
-            continue;
+            return;
         }
         // s_k <- s_k (mu_k / mu_bar)^[collided] exp(-(mu_k - mu_bar) step), renormalised
         let mut sum = 0.0;
