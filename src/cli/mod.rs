@@ -1,5 +1,6 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
+pub mod bench;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -19,6 +20,8 @@ pub struct Cli {
 pub enum Command {
     /// Trace a scene and write summary.json, the map PNG and CSV spectra.
     Run(run::RunArgs),
+    /// Photons/s of the pipeline and scalar engines, 1 vs all threads, side by side.
+    Bench(bench::BenchArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -33,6 +36,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     };
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
+        Command::Bench(a) => bench::bench(&a),
     };
     match res {
         Ok(()) => 0,

@@ -2,7 +2,7 @@
 
 use crate::config::load_config;
 use crate::error::Error;
-use crate::pipeline::{driver::batch_count, run_pipeline, RunResult};
+use crate::pipeline::{driver::batch_count, run_pipeline, run_scalar, RunResult};
 use crate::scene::{build_scene, Scene};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -35,6 +35,22 @@ pub struct RunArgs {
     /// Print the summary JSON to stdout as well.
     #[arg(long)]
     pub json: bool,
+    /// Engine: the pipelined wavefront (default) or the scalar one-photon reference.
+    #[arg(long, value_enum, default_value_t = Engine::Pipeline)]
+    pub engine: Engine,
+    /// Print the per-stage profile table.
+    #[arg(long)]
+    pub profile: bool,
+}
+
+/// Which engine traces the photons.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// Emission, transport workers and detection as a pipeline over SoA batches.
+    Pipeline,
+    /// One photon at a time through the same physics, one loop per thread.
+    Scalar,
 }
 
 /// Collect `--photons`, `--seed`, `--estimator` as overrides so they are validated like the
@@ -64,7 +80,7 @@ pub fn load_scene(config: &Path, overrides: &[String]) -> Result<Scene, Error> {
 }
 
 /// Trace a whole scene with an optional progress bar.
-pub fn trace(scene: &Scene, threads: usize, progress: bool) -> RunResult {
+pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> RunResult {
     let bar = if progress && std::io::stderr().is_terminal() {
         let b =
             ProgressBar::with_draw_target(Some(scene.run.photons), ProgressDrawTarget::stderr());
@@ -78,7 +94,10 @@ pub fn trace(scene: &Scene, threads: usize, progress: bool) -> RunResult {
     };
     let stop = AtomicBool::new(false);
     let n = batch_count(scene.run.photons, scene.run.batch_size);
-    let r = run_pipeline(scene, threads, 0..n, &stop, &|p| bar.inc(p));
+    let r = match engine {
+        Engine::Pipeline => run_pipeline(scene, threads, 0..n, &stop, &|p| bar.inc(p)),
+        Engine::Scalar => run_scalar(scene, threads, 0..n, &stop, &|p| bar.inc(p)),
+    };
     bar.finish_and_clear();
     r
 }
@@ -96,7 +115,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         .unwrap_or_else(|| Path::new("out").join(&scene.name));
     // no stale summary may survive a failed run
     let _ = std::fs::remove_file(out.join("summary.json"));
-    let result = trace(&scene, threads, true);
+    let result = trace(&scene, threads, a.engine, true);
     let summary = crate::report::write_outputs(&scene, &result, &out, &a.config)?;
     let l = &summary.ledger;
     eprintln!(
@@ -124,7 +143,14 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
         );
     }
-    eprintln!("outputs in {}", out.display());
+    if a.profile {
+        eprint!("{}", crate::report::profile::table(&summary));
+    }
+    eprintln!(
+        "tally digest {}; outputs in {}",
+        summary.tally_digest,
+        out.display()
+    );
     if a.json {
         println!(
             "{}",

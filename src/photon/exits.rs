@@ -66,6 +66,16 @@ impl ExitBatch {
         self.ledger = BatchLedger::default();
     }
 
+    /// Drop the records, keeping the ledger and emitted spectrum (the scalar engine bins
+    /// each photon's exits as it dies).
+    pub fn clear_records(&mut self) {
+        self.kind.clear();
+        self.pos.clear();
+        self.dir.clear();
+        self.diffuse.clear();
+        self.power.clear();
+    }
+
     pub fn len(&self) -> usize {
         self.kind.len()
     }

@@ -37,6 +37,8 @@ pub struct StageCounters {
     pub particle_interaction: StageTime,
     pub interface_refraction: StageTime,
     pub detection: StageTime,
+    /// The scalar engine's whole per-photon loop (emission to death, binning included).
+    pub scalar_trace: StageTime,
     /// Time workers waited for a batch, and the collector for a result.
     pub worker_wait: StageTime,
     pub collector_wait: StageTime,
@@ -49,6 +51,7 @@ impl AddAssign for StageCounters {
         self.particle_interaction += o.particle_interaction;
         self.interface_refraction += o.interface_refraction;
         self.detection += o.detection;
+        self.scalar_trace += o.scalar_trace;
         self.worker_wait += o.worker_wait;
         self.collector_wait += o.collector_wait;
     }

@@ -30,6 +30,8 @@ pub struct RunResult {
     pub threads: usize,
     /// The run was stopped before all batches were traced.
     pub interrupted: bool,
+    /// "pipeline" or "scalar".
+    pub engine: &'static str,
 }
 
 /// Trace batches `first..last` of the scene's run on `threads` workers. `on_batch` is called
@@ -149,6 +151,7 @@ pub fn run_pipeline(
         counters,
         threads,
         interrupted,
+        engine: "pipeline",
     }
 }
 

@@ -3,8 +3,10 @@
 
 pub mod counters;
 pub mod driver;
+pub mod scalar;
 pub mod trace;
 
 pub use counters::StageCounters;
 pub use driver::{run_pipeline, RunResult};
+pub use scalar::run_scalar;
 pub use trace::trace_batch;

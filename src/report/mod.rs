@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod map_image;
+pub mod profile;
 pub mod summary;
 
 pub use summary::{summarise, Summary};

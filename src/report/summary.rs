@@ -2,7 +2,7 @@
 //! zone and of all escaping light, and per detector its power and chromaticity.
 
 use crate::colour::{deviation_from_white, xyz_to_linear_srgb, Xyz, KM_LM_PER_W};
-use crate::pipeline::{RunResult, StageCounters};
+use crate::pipeline::RunResult;
 use crate::scene::Scene;
 use crate::tally::{LedgerTerm, RunTally, COMPONENTS, LEDGER_TERMS};
 use serde::Serialize;
@@ -30,7 +30,10 @@ pub struct Summary {
     pub detectors: BTreeMap<String, DetectorSummary>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
-    pub profile: StageCounters,
+    pub profile: super::profile::Profile,
+    /// FNV-1a digest of the tally arrays: equal digests, bit-identical tallies.
+    pub tally_digest: String,
+    pub engine: String,
     /// False when the run stopped before tracing every photon.
     pub complete: bool,
 }
@@ -208,7 +211,14 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         detectors,
         segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
         interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
-        profile: result.counters,
+        profile: super::profile::Profile::new(
+            &result.counters,
+            t,
+            scene.run.batch_size,
+            result.wall_s,
+        ),
+        tally_digest: crate::tally::tally_digest(t),
+        engine: result.engine.to_string(),
         complete: !result.interrupted && t.photons == scene.run.photons,
     }
 }

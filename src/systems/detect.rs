@@ -7,12 +7,17 @@ use crate::scene::Scene;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{BatchTally, DetectorSpec, COMPONENTS};
 
+/// Bin a whole batch: reset `tally`, bin the records, close the batch.
 pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
     tally.reset();
     tally.batch_id = exits.batch_id;
     tally.photons = exits.photons;
-    tally.ledger = exits.ledger;
-    tally.add(BLOCK_EMITTED, &exits.emitted);
+    bin_records(exits, scene, tally);
+    close_batch(exits, scene, tally);
+}
+
+/// Bin the exit records of `exits` into `tally` (adds; no reset).
+pub fn bin_records(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
     for r in 0..exits.len() {
         let row = exits.row(r);
         match exits.kind[r] {
@@ -63,17 +68,23 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
             }
         }
     }
+}
+
+/// Finish a batch: its ledger and emitted spectrum, then the figures of every touched block.
+pub fn close_batch(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
+    tally.ledger = exits.ledger;
+    tally.add(BLOCK_EMITTED, &exits.emitted);
     // figures: power and XYZ of each touched block, added to the figures holding it
     let nb = scene.grid.bins;
     let cmf = &scene.cmf;
-    let touched: Vec<u32> = tally.touched().to_vec();
-    for blk in touched {
+    let (touched, cells_all, figure_values) = tally.split_for_figures();
+    for &blk in touched {
         let blk = blk as usize;
         let members = &scene.figures.members[blk];
         if members.is_empty() {
             continue;
         }
-        let cells = &tally.cells[blk * nb..(blk + 1) * nb];
+        let cells = &cells_all[blk * nb..(blk + 1) * nb];
         let mut v = [0.0; COMPONENTS];
         for k in 0..nb {
             let p = cells[k];
@@ -85,7 +96,7 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
         for &f in members {
             let base = f as usize * COMPONENTS;
             for c in 0..COMPONENTS {
-                tally.figure_values[base + c] += v[c];
+                figure_values[base + c] += v[c];
             }
         }
     }

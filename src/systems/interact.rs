@@ -17,13 +17,26 @@ pub fn interact(
     ledger: &mut BatchLedger,
     scratch: &mut Vec<f64>,
 ) {
+    scratch.resize(batch.bins, 0.0);
+    for i in 0..batch.len() {
+        if batch.fate[i] == Fate::Collided {
+            collide(batch, i, scene, ledger, scratch);
+        }
+    }
+}
+
+/// The collision of photon `i`: scatter or fluoresce (`scratch` holds `bins` values).
+#[inline]
+pub fn collide(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    ledger: &mut BatchLedger,
+    scratch: &mut [f64],
+) {
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    scratch.resize(nb, 0.0);
-    for i in 0..batch.len() {
-        if batch.fate[i] != Fate::Collided {
-            return;
-        }
+    {
         ledger.collisions += 1.0;
         let m = &scene.media[batch.region[i] as usize];
         let w = batch.weight[i];

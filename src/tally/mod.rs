@@ -2,10 +2,12 @@
 //! totals with sums and sums of squares per batch, so every figure has a standard error
 //! (MCML's A and Ae). Tallies merge with `+=`.
 
+pub mod digest;
 pub mod figures;
 pub mod layout;
 pub mod moments;
 
+pub use digest::tally_digest;
 pub use figures::{FigureGroups, FigureSet, COMPONENTS, FIGURE_GROUPS};
 pub use layout::{DetectorSlot, DetectorSpec, TallyLayout};
 pub use moments::{BatchTally, Estimate, LedgerTerm, RunTally, LEDGER_TERMS};

@@ -93,6 +93,11 @@ impl BatchTally {
         &self.touched
     }
 
+    /// Touched blocks, cells and figure sums, borrowed apart.
+    pub fn split_for_figures(&mut self) -> (&[u32], &[f64], &mut [f64]) {
+        (&self.touched, &self.cells, &mut self.figure_values)
+    }
+
     /// Add `power` (one spectrum) into block `block`.
     #[inline]
     pub fn add(&mut self, block: usize, power: &[f64]) {
