@@ -1,1 +1,140 @@
-fn main() {}
+//! Criterion benchmarks: each stage on a fixed synthetic batch of the LED scene at volume
+//! fraction 0.12, and the whole LED run for both engines. `cargo bench --bench stages`.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use fluoray::cli::run::{load_scene, trace, Engine};
+use fluoray::photon::exits::BatchLedger;
+use fluoray::photon::{ExitBatch, Fate, PhotonBatch};
+use fluoray::rng::BatchRng;
+use fluoray::scene::Scene;
+use fluoray::systems::{
+    detect::detect, emit::emit, interact::interact, refract::refract, transport::transport,
+};
+use fluoray::tally::BatchTally;
+use std::path::Path;
+
+const BATCH: usize = 1024;
+
+fn led(photons: u64) -> Scene {
+    let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
+    load_scene(
+        &cfg,
+        &[
+            format!("run.photons={photons}"),
+            "cap.phosphor.volume_fraction=0.12".into(),
+        ],
+    )
+    .expect("LED builds")
+}
+
+/// A freshly emitted batch, and the same batch after `steps` wavefront steps.
+fn batches(scene: &Scene, steps: usize) -> (PhotonBatch, ExitBatch) {
+    let nb = scene.grid.bins;
+    let mut b = PhotonBatch::new(nb);
+    b.rng = BatchRng::for_batch(1, 0);
+    let mut exits = ExitBatch::default();
+    exits.clear(nb);
+    emit(
+        &mut b,
+        scene,
+        BATCH,
+        scene.total_power_w / BATCH as f64,
+        &mut exits.ledger,
+        &mut exits.emitted,
+    );
+    let mut scratch = Vec::new();
+    for _ in 0..steps {
+        transport(&mut b, scene, &mut exits.ledger);
+        interact(&mut b, scene, &mut exits.ledger, &mut scratch);
+        refract(&mut b, scene, &mut exits);
+        b.compact();
+    }
+    (b, exits)
+}
+
+fn stages(c: &mut Criterion) {
+    let scene = led(BATCH as u64);
+    let nb = scene.grid.bins;
+    let mut g = c.benchmark_group("stage");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g.bench_function("emission", |bch| {
+        let mut b = PhotonBatch::new(nb);
+        let mut emitted = vec![0.0; nb];
+        bch.iter(|| {
+            b.clear();
+            let mut l = BatchLedger::default();
+            emit(&mut b, &scene, BATCH, 1e-6, &mut l, &mut emitted);
+        })
+    });
+    // photons in the bulk of the cap: after a few steps most are mid-flight or colliding
+    let (mid, _) = batches(&scene, 3);
+    g.bench_function("transport", |bch| {
+        bch.iter_batched(
+            || {
+                let mut b = mid.clone();
+                b.fate.iter_mut().for_each(|f| *f = Fate::Propagating);
+                b
+            },
+            |mut b| transport(&mut b, &scene, &mut BatchLedger::default()),
+            BatchSize::LargeInput,
+        )
+    });
+    let mut collided = mid.clone();
+    collided
+        .fate
+        .iter_mut()
+        .for_each(|f| *f = Fate::Propagating);
+    transport(&mut collided, &scene, &mut BatchLedger::default());
+    g.bench_function("particle_interaction", |bch| {
+        let mut scratch = Vec::new();
+        bch.iter_batched(
+            || collided.clone(),
+            |mut b| interact(&mut b, &scene, &mut BatchLedger::default(), &mut scratch),
+            BatchSize::LargeInput,
+        )
+    });
+    g.bench_function("interface_refraction", |bch| {
+        bch.iter_batched(
+            || {
+                let mut e = ExitBatch::default();
+                e.clear(nb);
+                (collided.clone(), e)
+            },
+            |(mut b, mut e)| refract(&mut b, &scene, &mut e),
+            BatchSize::LargeInput,
+        )
+    });
+    // detection of a whole traced batch's exits
+    let (_, exits) = {
+        let (mut b, mut e) = batches(&scene, 0);
+        let mut scratch = Vec::new();
+        let mut counters = Default::default();
+        fluoray::pipeline::trace_batch(&mut b, &scene, &mut e, &mut scratch, &mut counters);
+        (b, e)
+    };
+    g.bench_function("detection", |bch| {
+        let mut t = BatchTally::new(nb, scene.layout.blocks, scene.figures.len());
+        bch.iter(|| detect(&exits, &scene, &mut t))
+    });
+    g.finish();
+}
+
+fn whole_led(c: &mut Criterion) {
+    let photons = 20_000u64;
+    let scene = led(photons);
+    let mut g = c.benchmark_group("led_0.12");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(photons));
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    for (name, engine) in [("pipeline", Engine::Pipeline), ("scalar", Engine::Scalar)] {
+        for t in [1, threads] {
+            g.bench_function(format!("{name}_{t}_threads"), |b| {
+                b.iter(|| trace(&scene, t, engine, false))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, stages, whole_led);
+criterion_main!(benches);

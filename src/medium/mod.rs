@@ -20,6 +20,9 @@ pub struct Medium {
     pub phosphor_albedo: Vec<f64>,
     /// c_k = mu_a,binder / mu_t: absorbed by the binder (heat).
     pub binder_albedo: Vec<f64>,
+    /// b_k E_k: power re-emitted per unit power collided in bin k (E_k the yield matrix's
+    /// energy row sum; zero without fluorescence).
+    pub reemitted_albedo: Vec<f64>,
     /// mu_t is the same in every bin: free-flight reweighting is the identity.
     pub grey: bool,
     /// No extinction at all: photons fly straight to the next boundary.
@@ -37,6 +40,7 @@ impl Medium {
             scatter_albedo: vec![0.0; bins],
             phosphor_albedo: vec![0.0; bins],
             binder_albedo: vec![0.0; bins],
+            reemitted_albedo: vec![0.0; bins],
             grey: true,
             clear: true,
             phase: HenyeyGreenstein::new(0.0).expect("g = 0 is valid"),
@@ -70,6 +74,11 @@ impl Medium {
             .iter()
             .all(|&v| (v - first).abs() <= 1e-12 * first.abs().max(1e-300));
         m.clear = m.mu_t_per_mm.iter().all(|&v| v == 0.0);
+        if let Some(f) = &fluorescence {
+            for k in 0..bins {
+                m.reemitted_albedo[k] = m.phosphor_albedo[k] * f.energy_total[k];
+            }
+        }
         m.phase = phase;
         m.fluorescence = fluorescence;
         m

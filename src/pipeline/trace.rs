@@ -1,12 +1,16 @@
 //! The wavefront loop of one batch (pbrt-v4's depth loop): every live photon takes one
 //! transport step, then collided photons interact and photons on a boundary refract, then
-//! the dead are compacted away, until the batch is empty.
+//! the dead are compacted away, until none is left.
 
 use super::counters::StageCounters;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::{interact::interact, refract::refract, transport::transport};
 use std::time::Instant;
+
+fn count(batch: &PhotonBatch, fate: Fate) -> usize {
+    batch.fate.iter().filter(|f| **f == fate).count()
+}
 
 /// Trace `batch` to extinction, recording exits and ledger terms in `exits`.
 pub fn trace_batch(
@@ -16,20 +20,30 @@ pub fn trace_batch(
     scratch: &mut Vec<f64>,
     counters: &mut StageCounters,
 ) {
-    while !batch.is_empty() {
+    let mut live = batch.len();
+    while live > 0 {
         let t = Instant::now();
         transport(batch, scene, &mut exits.ledger);
-        counters.transport.record(t, batch.len());
+        counters.transport.record(t, live);
 
         let t = Instant::now();
         interact(batch, scene, &mut exits.ledger, scratch);
         counters
             .particle_interaction
-            .record(t, batch.fate.iter().filter(|f| **f != Fate::Dead).count());
+            .record(t, count(batch, Fate::Collided));
 
         let t = Instant::now();
+        let at_interface = count(batch, Fate::AtInterface);
         refract(batch, scene, exits);
-        batch.compact();
-        counters.interface_refraction.record(t, batch.len());
+        counters.interface_refraction.record(t, at_interface);
+
+        // dead photons cost a skipped branch, moving 64-bin rows costs more: compact only
+        // when a quarter of the batch is dead (this depends on the batch alone: deterministic)
+        live = batch.len() - count(batch, Fate::Dead);
+        if live == 0 {
+            batch.clear();
+        } else if 4 * live < 3 * batch.len() {
+            batch.compact();
+        }
     }
 }

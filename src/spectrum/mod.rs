@@ -2,6 +2,7 @@
 //! (two-column CSV), and power-conserving resampling of densities onto bins.
 
 pub mod grid;
+pub mod kernels;
 pub mod resample;
 pub mod table;
 

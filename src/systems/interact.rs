@@ -9,6 +9,7 @@ use crate::geometry::sampling::sample_isotropic;
 use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, PhotonBatch};
 use crate::scene::Scene;
+use crate::spectrum::kernels::{dot, dot3, scale_by};
 
 /// Scatter or re-emit every collided photon.
 pub fn interact(
@@ -68,18 +69,13 @@ pub fn collide(
                 return;
             }
         } else {
-            let (mut s_pow, mut a_pow, mut c_pow, mut f_pow) = (0.0, 0.0, 0.0, 0.0);
-            let energy_total = m.fluorescence.as_ref().map(|f| f.energy_total.as_slice());
-            for k in 0..nb {
-                let s = row[k];
-                s_pow += s * m.scatter_albedo[k];
-                let a = s * m.phosphor_albedo[k];
-                a_pow += a;
-                c_pow += s * m.binder_albedo[k];
-                if let Some(e) = energy_total {
-                    f_pow += a * e[k];
-                }
-            }
+            // S = s.a, absorbed by grains s.b, by binder s.c, re-emitted F = s.(b E)
+            let (s_pow, a_pow, c_pow) =
+                dot3(row, &m.scatter_albedo, &m.phosphor_albedo, &m.binder_albedo);
+            let f_pow = m
+                .fluorescence
+                .as_ref()
+                .map_or(0.0, |_| dot(row, &m.reemitted_albedo));
             ledger.heat_w += w * (a_pow - f_pow + c_pow);
             let kept = s_pow + f_pow;
             if !(kept > 0.0) {
@@ -89,10 +85,7 @@ pub fn collide(
             }
             batch.weight[i] = w * kept;
             if batch.rng.uniform() * kept < s_pow {
-                let inv = 1.0 / s_pow;
-                for (s, a) in row.iter_mut().zip(&m.scatter_albedo) {
-                    *s *= a * inv;
-                }
+                scale_by(row, &m.scatter_albedo, 1.0 / s_pow);
                 true
             } else {
                 let fl = m
