@@ -95,7 +95,7 @@ refractive_index = 1.5
         "escaped {esc} +- {se}, expected {expect}, z = {z}"
     );
     // the trapped rest is cut at the bounce limit and booked, so the ledger still closes
-    let lost = r.tally.ledger_sum[fluoray::tally::LedgerTerm::Lost as usize];
+    let lost = r.tally.ledger_value(fluoray::tally::LedgerTerm::Lost);
     assert!((esc + lost - 1.0).abs() < 1e-9);
 }
 
@@ -118,12 +118,11 @@ bins = 36
     let (_, slot) = scene.layout.detector("escape").unwrap();
     let n = scene.run.photons as f64;
     let w = 1.0 / n;
-    let nb = scene.grid.bins;
     let mut observed = Vec::new();
     let mut expected = Vec::new();
     for a in 0..18 {
         let b = slot.first_block + a;
-        let p: f64 = r.tally.sum[b * nb..(b + 1) * nb].iter().sum();
+        let p: f64 = r.tally.block(b).iter().sum();
         observed.push((p / w).round());
         let (lo, hi) = (
             (a as f64 * 5.0).to_radians(),

@@ -18,7 +18,7 @@ fn ledger_closes_on_the_led() {
     assert!(imb.abs() < 1e-9, "relative imbalance {imb}");
     // every fate is present in this scene
     for t in [LedgerTerm::Escaped, LedgerTerm::Absorbed, LedgerTerm::Heat] {
-        assert!(r.tally.ledger_sum[t as usize] > 0.0, "{t:?} is empty");
+        assert!(r.tally.ledger_value(t) > 0.0, "{t:?} is empty");
     }
 }
 
@@ -30,7 +30,7 @@ fn photon_number_is_conserved_with_qy_one_and_no_losses() {
         "surface.housing.reflectance=1.0",
     ]);
     let r = run(&scene, 2);
-    let l = |t: LedgerTerm| r.tally.ledger_sum[t as usize];
+    let l = |t: LedgerTerm| r.tally.ledger_value(t);
     assert!(l(LedgerTerm::Absorbed) < 1e-12 * l(LedgerTerm::Emitted));
     let emitted = l(LedgerTerm::EmittedPhotons);
     let escaped = r.tally.ledger(LedgerTerm::EscapedPhotons);
@@ -60,7 +60,6 @@ fn bare_die_shows_its_square_and_its_spectrum() {
     }
     // and lies over the die: the exitance above the die's centre is far above the rim's
     let (_, map) = scene.layout.detector("top_map").unwrap();
-    let nb = scene.grid.bins;
     let (mut centre, mut nc, mut rim, mut nr) = (0.0, 0, 0.0, 0);
     for iy in 0..64 {
         for ix in 0..64 {
@@ -69,7 +68,7 @@ fn bare_die_shows_its_square_and_its_spectrum() {
                 -1.25 + (iy as f64 + 0.5) * 2.5 / 64.0,
             );
             let b = map.first_block + iy * 64 + ix;
-            let p: f64 = r.tally.sum[b * nb..(b + 1) * nb].iter().sum();
+            let p: f64 = r.tally.block(b).iter().sum();
             if x.abs() < 0.3 && y.abs() < 0.3 {
                 centre += p;
                 nc += 1;

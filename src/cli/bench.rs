@@ -72,8 +72,8 @@ pub fn bench(a: &BenchArgs) -> Result<(), Error> {
                 engine,
                 threads,
                 photons_per_s: t.photons as f64 / r.wall_s,
-                interactions_per_s: t.ledger_sum[LedgerTerm::Collisions as usize] / r.wall_s,
-                segments_per_s: t.ledger_sum[LedgerTerm::Segments as usize] / r.wall_s,
+                interactions_per_s: t.ledger_value(LedgerTerm::Collisions) / r.wall_s,
+                segments_per_s: t.ledger_value(LedgerTerm::Segments) / r.wall_s,
                 wall_s: r.wall_s,
             };
             if best[i]

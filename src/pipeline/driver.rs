@@ -62,7 +62,12 @@ pub fn run_pipeline(
     }
     let (work_tx, work_rx) = bounded::<Work>(threads + 1);
     let (done_tx, done_rx) = bounded::<(Work, StageCounters)>(pool);
-    let mut tally = RunTally::new(bins, scene.layout.blocks, scene.figures.len());
+    let mut tally = RunTally::new(
+        bins,
+        scene.layout.blocks,
+        scene.figures.len(),
+        scene.fixed_scale(),
+    );
     let mut counters = StageCounters::default();
     let mut interrupted = false;
 

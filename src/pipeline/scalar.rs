@@ -84,7 +84,7 @@ pub fn run_scalar(
             .expect("free list open");
     }
     let (done_tx, done_rx) = bounded::<BatchTally>(pool);
-    let mut tally = RunTally::new(bins, blocks, figures);
+    let mut tally = RunTally::new(bins, blocks, figures, scene.fixed_scale());
     let mut counters = StageCounters::default();
     let mut interrupted = false;
     std::thread::scope(|s| {

@@ -64,12 +64,11 @@ pub fn write_map(
     else {
         return Ok(());
     };
-    let nb = scene.grid.bins;
     let mut s = String::from("x_mm,y_mm,power_w,X,Y,Z\n");
     for iy in 0..ny {
         for ix in 0..nx {
             let b = slot.first_block + iy * nx + ix;
-            let cells = &t.sum[b * nb..(b + 1) * nb];
+            let cells = &t.block(b);
             let xyz = scene.cmf.xyz(cells);
             let p: f64 = cells.iter().sum();
             let (cx, cy) = (
@@ -96,7 +95,6 @@ pub fn write_angles(
     let DetectorSpec::EscapeAngle { bins } = slot.spec else {
         return Ok(());
     };
-    let nb = scene.grid.bins;
     let mut s =
         String::from("theta_lo_deg,theta_hi_deg,power_w,power_w_se,intensity_w_per_sr,x,y\n");
     for a in 0..bins {
@@ -106,7 +104,7 @@ pub fn write_angles(
             (a + 1) as f64 * 180.0 / bins as f64,
         );
         let solid = 2.0 * std::f64::consts::PI * (lo.to_radians().cos() - hi.to_radians().cos());
-        let cells = &t.sum[b * nb..(b + 1) * nb];
+        let cells = &t.block(b);
         let p: f64 = cells.iter().sum();
         let f = scene
             .figures

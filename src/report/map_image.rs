@@ -16,12 +16,10 @@ pub fn map_rgb(
     let DetectorSpec::SurfaceMap { nx, ny, .. } = slot.spec else {
         return (0, 0, Vec::new());
     };
-    let nb = scene.grid.bins;
     let px = (0..nx * ny)
         .map(|p| {
             let b = slot.first_block + p;
-            let cells = &tally.sum[b * nb..(b + 1) * nb];
-            xyz_to_linear_srgb(scene.cmf.xyz(cells))
+            xyz_to_linear_srgb(scene.cmf.xyz(&tally.block(b)))
         })
         .collect();
     (nx, ny, px)

@@ -52,8 +52,8 @@ impl Profile {
         let n = t.photons.max(1) as f64;
         Self {
             stages,
-            segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
-            interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
+            segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
+            interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,
             run_wall_s,
         }
     }

@@ -114,7 +114,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
     let mut ledger = BTreeMap::new();
     let mut ledger_se = BTreeMap::new();
     for (i, name) in LEDGER_TERMS.iter().enumerate().take(9) {
-        ledger.insert(name.to_string(), t.ledger_sum[i]);
+        ledger.insert(name.to_string(), t.ledger(term_of(i)).value);
         ledger_se.insert(name.to_string(), se(t, i));
     }
     ledger.insert("relative_imbalance".into(), relative_imbalance(t));
@@ -203,14 +203,14 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         ledger,
         ledger_std_error: ledger_se,
         photon_number: PhotonNumber {
-            emitted_photons_per_s: t.ledger_sum[LedgerTerm::EmittedPhotons as usize],
-            escaped_photons_per_s: t.ledger_sum[LedgerTerm::EscapedPhotons as usize],
+            emitted_photons_per_s: t.ledger_value(LedgerTerm::EmittedPhotons),
+            escaped_photons_per_s: t.ledger_value(LedgerTerm::EscapedPhotons),
             escaped_photons_per_s_std_error: se(t, LedgerTerm::EscapedPhotons as usize),
         },
         colour: ColourSummary { central, total },
         detectors,
-        segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
-        interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
+        segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
+        interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,
         profile: super::profile::Profile::new(
             &result.counters,
             t,
@@ -224,7 +224,11 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
 }
 
 fn se(t: &RunTally, i: usize) -> f64 {
-    let term = [
+    t.ledger(term_of(i)).std_error
+}
+
+fn term_of(i: usize) -> LedgerTerm {
+    [
         LedgerTerm::Emitted,
         LedgerTerm::Escaped,
         LedgerTerm::Absorbed,
@@ -238,13 +242,12 @@ fn se(t: &RunTally, i: usize) -> f64 {
         LedgerTerm::EscapedPhotons,
         LedgerTerm::Collisions,
         LedgerTerm::Segments,
-    ][i];
-    t.ledger(term).std_error
+    ][i]
 }
 
 /// (emitted + gains - fates) / emitted: zero to rounding when the books close.
 pub fn relative_imbalance(t: &RunTally) -> f64 {
-    let l = |x: LedgerTerm| t.ledger_sum[x as usize];
+    let l = |x: LedgerTerm| t.ledger_value(x);
     let emitted = l(LedgerTerm::Emitted);
     let out = l(LedgerTerm::Escaped)
         + l(LedgerTerm::Absorbed)

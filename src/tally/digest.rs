@@ -25,7 +25,7 @@ pub fn tally_digest(t: &RunTally) -> String {
         .chain(&t.ledger_sum_sq_per_n)
         .chain(&t.figures.values);
     for v in all {
-        h = fnv(h, &v.to_bits().to_le_bytes());
+        h = fnv(h, &v.to_le_bytes());
     }
     for p in &t.figures.photons {
         h = fnv(h, &p.to_le_bytes());
@@ -40,9 +40,9 @@ mod tests {
 
     #[test]
     fn digest_sees_one_bit() {
-        let mut t = RunTally::new(2, 2, 1);
+        let mut t = RunTally::new(2, 2, 1, crate::tally::FixedScale::for_run(1.0, 1, 1.0));
         let a = tally_digest(&t);
-        t.sum[3] = f64::from_bits(1);
+        t.sum[3] = 1;
         assert_ne!(a, tally_digest(&t));
     }
 }

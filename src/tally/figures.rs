@@ -47,13 +47,15 @@ impl FigureSet {
     }
 }
 
-/// Per-group figure sums.
-#[derive(Clone, Debug, PartialEq)]
+/// Per-group figure sums, in fixed point of the run's power unit (exact merges).
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct FigureGroups {
     pub figures: usize,
     pub photons: Vec<u64>,
     /// [group][figure][component]
-    pub values: Vec<f64>,
+    pub values: Vec<i128>,
+    /// Value of one integer step, W.
+    pub unit: f64,
 }
 
 impl FigureGroups {
@@ -61,20 +63,32 @@ impl FigureGroups {
         Self {
             figures,
             photons: vec![0; FIGURE_GROUPS],
-            values: vec![0.0; FIGURE_GROUPS * figures * COMPONENTS],
+            values: vec![0; FIGURE_GROUPS * figures * COMPONENTS],
+            unit: 0.0,
         }
     }
 
-    pub fn add(&mut self, batch_id: u64, photons: u64, batch_values: &[f64]) {
+    pub fn add(&mut self, batch_id: u64, photons: u64, batch_values: &[f64], unit: f64) {
+        self.unit = unit;
         let g = (batch_id % FIGURE_GROUPS as u64) as usize;
         self.photons[g] += photons;
         let w = self.figures * COMPONENTS;
         for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(batch_values) {
-            *a += b;
+            *a += super::fixed::to_fixed(*b, unit);
         }
     }
 
+    fn value(&self, g: usize, f: usize, c: usize) -> f64 {
+        super::fixed::from_fixed(
+            self.values[(g * self.figures + f) * COMPONENTS + c],
+            self.unit,
+        )
+    }
+
     pub fn merge(&mut self, o: &FigureGroups) {
+        if self.unit == 0.0 {
+            self.unit = o.unit;
+        }
         for (a, b) in self.photons.iter_mut().zip(&o.photons) {
             *a += b;
         }
@@ -85,13 +99,13 @@ impl FigureGroups {
 
     /// Totals of one figure over all groups: [W, X, Y, Z].
     pub fn total(&self, f: usize) -> [f64; COMPONENTS] {
-        let mut t = [0.0; COMPONENTS];
+        let mut t = [0i128; COMPONENTS];
         for g in 0..FIGURE_GROUPS {
             for (c, v) in t.iter_mut().enumerate() {
                 *v += self.values[(g * self.figures + f) * COMPONENTS + c];
             }
         }
-        t
+        t.map(|v| super::fixed::from_fixed(v, self.unit))
     }
 
     /// A derived quantity of one figure's totals and its jackknife standard error (groups
@@ -115,7 +129,7 @@ impl FigureGroups {
             let scale = n as f64 / (n - self.photons[g]) as f64;
             let mut t = total;
             for (c, v) in t.iter_mut().enumerate() {
-                *v = (*v - self.values[(g * self.figures + f) * COMPONENTS + c]) * scale;
+                *v = (*v - self.value(g, f, c)) * scale;
             }
             loo.push(q(t).unwrap_or(f64::NAN));
         }
@@ -138,7 +152,7 @@ mod tests {
         let per_batch = 500;
         for b in 0..640u64 {
             let s: f64 = (0..per_batch).map(|_| rng.uniform()).sum();
-            g.add(b, per_batch, &[s, 0.0, 0.0, 0.0]);
+            g.add(b, per_batch, &[s, 0.0, 0.0, 0.0], 1e-20);
         }
         let (v, se) = g.derived(0, |t| Some(t[0])).unwrap();
         let n = 640.0 * per_batch as f64;

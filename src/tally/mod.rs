@@ -4,10 +4,12 @@
 
 pub mod digest;
 pub mod figures;
+pub mod fixed;
 pub mod layout;
 pub mod moments;
 
 pub use digest::tally_digest;
 pub use figures::{FigureGroups, FigureSet, COMPONENTS, FIGURE_GROUPS};
+pub use fixed::FixedScale;
 pub use layout::{DetectorSlot, DetectorSpec, TallyLayout};
 pub use moments::{BatchTally, Estimate, LedgerTerm, RunTally, LEDGER_TERMS};

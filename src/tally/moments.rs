@@ -4,9 +4,10 @@
 //! batch sizes (x_b has mean n_b mu and variance n_b sigma^2).
 
 use super::figures::{FigureGroups, COMPONENTS};
+use super::fixed::{from_fixed, to_fixed, FixedScale};
 use crate::photon::exits::BatchLedger;
+use serde::Deserialize;
 use serde::Serialize;
-use std::ops::AddAssign;
 
 /// Names of the ledger's scalar terms, in storage order.
 pub const LEDGER_TERMS: [&str; 13] = [
@@ -132,51 +133,70 @@ pub struct Estimate {
     pub std_error: f64,
 }
 
-/// Run totals over batches.
-#[derive(Clone, Debug, PartialEq)]
+/// Run totals over batches, in exact fixed point (see `fixed`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunTally {
     pub bins: usize,
-    pub sum: Vec<f64>,
-    pub sum_sq_per_n: Vec<f64>,
-    pub ledger_sum: [f64; 13],
-    pub ledger_sum_sq_per_n: [f64; 13],
+    pub scale: FixedScale,
+    pub sum: Vec<i128>,
+    pub sum_sq_per_n: Vec<i128>,
+    pub ledger_sum: [i128; 13],
+    pub ledger_sum_sq_per_n: [i128; 13],
     pub photons: u64,
     pub batches: u64,
+    /// The batches this tally holds, as sorted disjoint half-open ranges.
+    pub batch_ranges: Vec<(u64, u64)>,
     pub figures: FigureGroups,
 }
 
+/// Which unit each ledger term uses.
+fn ledger_units(s: &FixedScale, i: usize) -> (f64, f64) {
+    match i {
+        0..=8 => (s.power_w, s.power_sq),
+        9 | 10 => (s.photons, s.photons_sq),
+        _ => (s.count, s.count_sq),
+    }
+}
+
 impl RunTally {
-    pub fn new(bins: usize, blocks: usize, figures: usize) -> Self {
+    pub fn new(bins: usize, blocks: usize, figures: usize, scale: FixedScale) -> Self {
         Self {
             bins,
-            sum: vec![0.0; bins * blocks],
-            sum_sq_per_n: vec![0.0; bins * blocks],
-            ledger_sum: [0.0; 13],
-            ledger_sum_sq_per_n: [0.0; 13],
+            scale,
+            sum: vec![0; bins * blocks],
+            sum_sq_per_n: vec![0; bins * blocks],
+            ledger_sum: [0; 13],
+            ledger_sum_sq_per_n: [0; 13],
             photons: 0,
             batches: 0,
+            batch_ranges: Vec::new(),
             figures: FigureGroups::new(figures),
         }
     }
 
-    /// Add one batch (call in batch order for bit-identical results).
+    /// Add one batch.
     pub fn add_batch(&mut self, b: &BatchTally) {
         let n = b.photons.max(1) as f64;
+        let (u, u2) = (self.scale.power_w, self.scale.power_sq);
         for &blk in &b.touched {
             let r = blk as usize * self.bins..(blk as usize + 1) * self.bins;
             for i in r {
                 let x = b.cells[i];
-                self.sum[i] += x;
-                self.sum_sq_per_n[i] += x * x / n;
+                self.sum[i] += to_fixed(x, u);
+                self.sum_sq_per_n[i] += to_fixed(x * x / n, u2);
             }
         }
         for (i, x) in ledger_values(&b.ledger).iter().enumerate() {
-            self.ledger_sum[i] += x;
-            self.ledger_sum_sq_per_n[i] += x * x / n;
+            let (u, u2) = ledger_units(&self.scale, i);
+            self.ledger_sum[i] += to_fixed(*x, u);
+            self.ledger_sum_sq_per_n[i] += to_fixed(x * x / n, u2);
         }
-        self.figures.add(b.batch_id, b.photons, &b.figure_values);
+        self.figures
+            .add(b.batch_id, b.photons, &b.figure_values, self.scale.power_w);
         self.photons += b.photons;
         self.batches += 1;
+        insert_range(&mut self.batch_ranges, (b.batch_id, b.batch_id + 1))
+            .expect("a batch is added once");
     }
 
     fn estimate(&self, sum: f64, sum_sq_per_n: f64) -> Estimate {
@@ -193,19 +213,49 @@ impl RunTally {
     }
 
     pub fn ledger(&self, t: LedgerTerm) -> Estimate {
+        let i = t as usize;
+        let (u, u2) = ledger_units(&self.scale, i);
         self.estimate(
+            from_fixed(self.ledger_sum[i], u),
+            from_fixed(self.ledger_sum_sq_per_n[i], u2),
+        )
+    }
+
+    /// A ledger term's total.
+    pub fn ledger_value(&self, t: LedgerTerm) -> f64 {
+        from_fixed(
             self.ledger_sum[t as usize],
-            self.ledger_sum_sq_per_n[t as usize],
+            ledger_units(&self.scale, t as usize).0,
         )
     }
 
     pub fn cell(&self, i: usize) -> Estimate {
-        self.estimate(self.sum[i], self.sum_sq_per_n[i])
+        self.estimate(
+            from_fixed(self.sum[i], self.scale.power_w),
+            from_fixed(self.sum_sq_per_n[i], self.scale.power_sq),
+        )
     }
-}
 
-impl AddAssign<&RunTally> for RunTally {
-    fn add_assign(&mut self, o: &RunTally) {
+    /// Power per bin (W) of block `b`.
+    pub fn block(&self, b: usize) -> Vec<f64> {
+        self.sum[b * self.bins..(b + 1) * self.bins]
+            .iter()
+            .map(|&v| from_fixed(v, self.scale.power_w))
+            .collect()
+    }
+
+    /// Merge `o` into this tally; refuses overlapping batches.
+    pub fn merge(&mut self, o: &RunTally) -> Result<(), String> {
+        if self.bins != o.bins
+            || self.sum.len() != o.sum.len()
+            || self.figures.figures != o.figures.figures
+            || self.scale != o.scale
+        {
+            return Err("tallies of different layouts or runs".into());
+        }
+        for r in &o.batch_ranges {
+            insert_range(&mut self.batch_ranges, *r)?;
+        }
         for (a, b) in self.sum.iter_mut().zip(&o.sum) {
             *a += b;
         }
@@ -219,7 +269,31 @@ impl AddAssign<&RunTally> for RunTally {
         self.figures.merge(&o.figures);
         self.photons += o.photons;
         self.batches += o.batches;
+        Ok(())
     }
+}
+
+/// Insert a half-open range into sorted disjoint ranges, joining neighbours; errors if it
+/// overlaps one.
+pub fn insert_range(ranges: &mut Vec<(u64, u64)>, r: (u64, u64)) -> Result<(), String> {
+    let i = ranges.partition_point(|x| x.1 <= r.0);
+    if i < ranges.len() && ranges[i].0 < r.1 {
+        return Err(format!(
+            "batches {}..{} overlap batches {}..{} already present",
+            r.0, r.1, ranges[i].0, ranges[i].1
+        ));
+    }
+    ranges.insert(i, r);
+    // join with neighbours
+    if i + 1 < ranges.len() && ranges[i].1 == ranges[i + 1].0 {
+        ranges[i].1 = ranges[i + 1].1;
+        ranges.remove(i + 1);
+    }
+    if i > 0 && ranges[i - 1].1 == ranges[i].0 {
+        ranges[i - 1].1 = ranges[i].1;
+        ranges.remove(i);
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -231,10 +305,11 @@ mod tests {
         // each photon contributes 1 with probability p: the total over N has variance N p (1-p)
         let mut rng = crate::rng::BatchRng::from_seed(3);
         let (p, per_batch, batches) = (0.3, 1000u64, 400);
-        let mut run = RunTally::new(1, 1, 0);
+        let mut run = RunTally::new(1, 1, 0, FixedScale::for_run(400.0, 400_000, 1.0));
         let mut b = BatchTally::new(1, 1, 0);
-        for _ in 0..batches {
+        for bid in 0..batches {
             b.reset();
+            b.batch_id = bid;
             b.photons = per_batch;
             let hits = (0..per_batch).filter(|_| rng.uniform() < p).count() as f64;
             b.add(0, &[hits]);
@@ -251,5 +326,24 @@ mod tests {
             expected_se
         );
         assert!(((e.value - n * p) / expected_se).abs() < 4.0);
+    }
+}
+
+#[cfg(test)]
+mod range_tests {
+    use super::insert_range;
+
+    #[test]
+    fn ranges_join_and_refuse_overlaps() {
+        let mut r = Vec::new();
+        insert_range(&mut r, (4, 8)).unwrap();
+        insert_range(&mut r, (0, 2)).unwrap();
+        insert_range(&mut r, (2, 4)).unwrap();
+        assert_eq!(r, vec![(0, 8)]);
+        insert_range(&mut r, (10, 12)).unwrap();
+        assert!(insert_range(&mut r, (7, 9)).is_err());
+        assert!(insert_range(&mut r, (11, 11 + 1)).is_err());
+        insert_range(&mut r, (8, 10)).unwrap();
+        assert_eq!(r, vec![(0, 12)]);
     }
 }

@@ -45,15 +45,13 @@ pub fn figure_power(scene: &Scene, r: &RunResult, name: &str) -> (f64, f64) {
 }
 
 /// Emitted power per bin.
-pub fn emitted_spectrum(scene: &Scene, r: &RunResult) -> Vec<f64> {
-    let nb = scene.grid.bins;
-    r.tally.sum[BLOCK_EMITTED * nb..(BLOCK_EMITTED + 1) * nb].to_vec()
+pub fn emitted_spectrum(_scene: &Scene, r: &RunResult) -> Vec<f64> {
+    r.tally.block(BLOCK_EMITTED)
 }
 
 /// Block `b`'s spectrum.
-pub fn block(scene: &Scene, r: &RunResult, b: usize) -> Vec<f64> {
-    let nb = scene.grid.bins;
-    r.tally.sum[b * nb..(b + 1) * nb].to_vec()
+pub fn block(_scene: &Scene, r: &RunResult, b: usize) -> Vec<f64> {
+    r.tally.block(b)
 }
 
 /// A pencil beam, Gaussian at 500 nm, 1 W.
