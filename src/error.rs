@@ -9,6 +9,8 @@ pub enum Error {
     Input(String),
     /// I/O or internal failure: exit code 1.
     Runtime(String),
+    /// Stopped by SIGINT or SIGTERM after writing a checkpoint: exit code 130.
+    Interrupted(String),
 }
 
 impl Error {
@@ -22,6 +24,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Runtime(_) => 1,
+            Error::Interrupted(_) => 130,
         }
     }
 }
@@ -29,7 +32,7 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Input(m) | Error::Runtime(m) => f.write_str(m),
+            Error::Input(m) | Error::Runtime(m) | Error::Interrupted(m) => f.write_str(m),
         }
     }
 }

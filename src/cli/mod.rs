@@ -1,7 +1,10 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
 pub mod bench;
+pub mod merge;
+pub mod report;
 pub mod run;
+pub mod shard;
 
 use clap::{Parser, Subcommand};
 
@@ -22,6 +25,10 @@ pub enum Command {
     Run(run::RunArgs),
     /// Photons/s of the pipeline and scalar engines, 1 vs all threads, side by side.
     Bench(bench::BenchArgs),
+    /// Merge shard tallies of one run into one tally file.
+    Merge(merge::MergeArgs),
+    /// Write summary.json, PNG and CSV from a tally file.
+    Report(report::ReportArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -37,6 +44,8 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::bench(&a),
+        Command::Merge(a) => merge::merge(&a),
+        Command::Report(a) => report::report(&a),
     };
     match res {
         Ok(()) => 0,

@@ -2,13 +2,20 @@
 
 use crate::config::load_config;
 use crate::error::Error;
-use crate::pipeline::{driver::batch_count, run_pipeline, run_scalar, RunResult};
+use crate::pipeline::{
+    driver::batch_count, run_pipeline, run_pipeline_from, run_scalar, run_scalar_from, RunResult,
+};
 use crate::scene::{build_scene, Scene};
+use crate::tally::file::{TallyFile, TallyHeader};
+use crate::tally::RunTally;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct RunArgs {
@@ -41,6 +48,16 @@ pub struct RunArgs {
     /// Print the per-stage profile table.
     #[arg(long)]
     pub profile: bool,
+    /// Trace shard K of N of the run's batches (K may be `auto`: SLURM_ARRAY_TASK_ID,
+    /// JOB_COMPLETION_INDEX or FLUORAY_SHARD_INDEX).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Write a checkpoint tally every SECONDS of tracing.
+    #[arg(long, value_name = "SECONDS")]
+    pub checkpoint_every: Option<f64>,
+    /// Continue from a checkpoint tally of the same run.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 /// Which engine traces the photons.
@@ -79,9 +96,8 @@ pub fn load_scene(config: &Path, overrides: &[String]) -> Result<Scene, Error> {
     build_scene(&loaded)
 }
 
-/// Trace a whole scene with an optional progress bar.
-pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> RunResult {
-    let bar = if progress && std::io::stderr().is_terminal() {
+fn progress_bar(scene: &Scene, progress: bool) -> ProgressBar {
+    if progress && std::io::stderr().is_terminal() {
         let b =
             ProgressBar::with_draw_target(Some(scene.run.photons), ProgressDrawTarget::stderr());
         b.set_style(
@@ -91,7 +107,12 @@ pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> R
         b
     } else {
         ProgressBar::hidden()
-    };
+    }
+}
+
+/// Trace a whole scene with an optional progress bar.
+pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> RunResult {
+    let bar = progress_bar(scene, progress);
     let stop = AtomicBool::new(false);
     let n = batch_count(scene.run.photons, scene.run.batch_size);
     let r = match engine {
@@ -102,21 +123,206 @@ pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> R
     r
 }
 
+/// Where a run's tally goes: `<name>.tally`, or `<name>.shard-K-of-N.tally` for a shard.
+pub fn tally_path(out: &Path, name: &str, shard: (u64, u64)) -> PathBuf {
+    if shard.1 == 1 {
+        out.join(format!("{name}.tally"))
+    } else {
+        out.join(format!("{name}.shard-{}-of-{}.tally", shard.0, shard.1))
+    }
+}
+
+/// The batch where a resumed run continues, after checking the checkpoint belongs to it.
+fn resume_point(file: &TallyFile, expect: &TallyHeader, path: &Path) -> Result<u64, Error> {
+    let h = &file.header;
+    if let Some(why) = h.incompatibility(expect) {
+        return Err(Error::input(format!(
+            "{}: cannot resume: the checkpoint is of {why}",
+            path.display()
+        )));
+    }
+    if (h.shard_index, h.shard_count, h.assigned_batches)
+        != (
+            expect.shard_index,
+            expect.shard_count,
+            expect.assigned_batches,
+        )
+    {
+        return Err(Error::input(format!(
+            "{}: cannot resume: the checkpoint is shard {} of {}, this run is shard {} of {}",
+            path.display(),
+            h.shard_index,
+            h.shard_count,
+            expect.shard_index,
+            expect.shard_count
+        )));
+    }
+    match file.tally.batch_ranges.as_slice() {
+        [] => Ok(expect.assigned_batches.0),
+        [(a, b)] if *a == expect.assigned_batches.0 => Ok(*b),
+        _ => Err(Error::input(format!(
+            "{}: cannot resume: its batches are not a prefix of the run",
+            path.display()
+        ))),
+    }
+}
+
 pub fn run(a: &RunArgs) -> Result<(), Error> {
     let threads = match a.threads {
         Some(0) => return Err(Error::input("--threads 0: need at least one thread")),
         Some(t) => t,
         None => default_threads(),
     };
+    if let Some(s) = a.checkpoint_every {
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(Error::input(format!(
+                "--checkpoint-every {s}: must be a positive number of seconds"
+            )));
+        }
+    }
+    let shard = match &a.shard {
+        Some(spec) => super::shard::parse_shard(spec, |v| std::env::var(v).ok())?,
+        None => (0, 1),
+    };
     let scene = load_scene(&a.config, &overrides(a))?;
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scene.name));
+    let total_batches = batch_count(scene.run.photons, scene.run.batch_size);
+    let assigned = super::shard::shard_batches(shard.0, shard.1, total_batches);
+    let engine_name = match a.engine {
+        Engine::Pipeline => "pipeline",
+        Engine::Scalar => "scalar",
+    };
+    let header = |photons: u64, wall_s: f64| {
+        TallyHeader::for_scene(&scene, engine_name, shard, assigned, photons, wall_s)
+    };
+    let (resume, first) = match &a.resume {
+        None => (None, assigned.0),
+        Some(p) => {
+            let f = TallyFile::read(p)?;
+            let first = resume_point(&f, &header(0, 0.0), p)?;
+            eprintln!(
+                "resuming {} at batch {first} ({} photons done)",
+                p.display(),
+                f.tally.photons
+            );
+            (Some(f), first)
+        }
+    };
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
+    let tally_file = tally_path(&out, &scene.name, shard);
+    let summary_file = if shard.1 == 1 {
+        out.join("summary.json")
+    } else {
+        out.join(format!(
+            "{}.shard-{}-of-{}.summary.json",
+            scene.name, shard.0, shard.1
+        ))
+    };
     // no stale summary may survive a failed run
-    let _ = std::fs::remove_file(out.join("summary.json"));
-    let result = trace(&scene, threads, a.engine, true);
-    let summary = crate::report::write_outputs(&scene, &result, &out, &a.config)?;
+    let _ = std::fs::remove_file(&summary_file);
+
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&stop))
+            .map_err(|e| Error::runtime(format!("cannot install signal handler: {e}")))?;
+    }
+    let bar = progress_bar(&scene, true);
+    let prior_wall = resume.as_ref().map_or(0.0, |f| f.header.wall_s);
+    bar.inc(resume.as_ref().map_or(0, |f| f.tally.photons));
+    let started = Instant::now();
+    let mut last_checkpoint = Instant::now();
+    let mut checkpoint_error = None;
+    let mut on_batch = |p: u64, t: &RunTally| {
+        bar.inc(p);
+        if let Some(every) = a.checkpoint_every {
+            if last_checkpoint.elapsed().as_secs_f64() >= every {
+                let f = TallyFile {
+                    header: header(t.photons, prior_wall + started.elapsed().as_secs_f64()),
+                    tally: t.clone(),
+                };
+                if let Err(e) = f.write(&tally_file) {
+                    checkpoint_error = Some(e);
+                }
+                last_checkpoint = Instant::now();
+            }
+        }
+    };
+    let start = resume.map(|f| f.tally);
+    let result = match a.engine {
+        Engine::Pipeline => run_pipeline_from(
+            &scene,
+            threads,
+            first..assigned.1,
+            start,
+            &stop,
+            &mut on_batch,
+        ),
+        Engine::Scalar => run_scalar_from(
+            &scene,
+            threads,
+            first..assigned.1,
+            start,
+            &stop,
+            &mut on_batch,
+        ),
+    };
+    bar.finish_and_clear();
+    if let Some(e) = checkpoint_error {
+        return Err(e);
+    }
+    let wall_total = prior_wall + result.wall_s;
+    let file = TallyFile {
+        header: header(result.tally.photons, wall_total),
+        tally: result.tally.clone(),
+    };
+    file.write(&tally_file)?;
+    if stop.load(Ordering::Relaxed) || !file.complete() {
+        return Err(Error::Interrupted(format!(
+            "interrupted: {} of {} photons traced; their tally is in {} (resume with --resume {}, or read it with fluoray report)",
+            result.tally.photons,
+            scene.run.photons,
+            tally_file.display(),
+            tally_file.display()
+        )));
+    }
+    let result = RunResult {
+        wall_s: wall_total,
+        ..result
+    };
+    let summary = if shard.1 == 1 {
+        crate::report::write_outputs(&scene, &result, &out, &a.config)?
+    } else {
+        // a shard alone is not the run: only its tally and a summary marked incomplete
+        let s = crate::report::summarise(&scene, &result, &a.config);
+        let json = serde_json::to_vec_pretty(&s).map_err(|e| Error::runtime(e.to_string()))?;
+        crate::io::write_atomic(&summary_file, &json)?;
+        s
+    };
+    print_summary(&scene, &summary, threads);
+    if a.profile {
+        eprint!("{}", crate::report::profile::table(&summary));
+    }
+    eprintln!(
+        "tally digest {}; tally {}; outputs in {}",
+        summary.tally_digest,
+        tally_file.display(),
+        out.display()
+    );
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?
+        );
+    }
+    Ok(())
+}
+
+/// The short account of a run on stderr.
+pub fn print_summary(scene: &Scene, summary: &crate::report::Summary, threads: usize) {
     let l = &summary.ledger;
     eprintln!(
         "{}: {} photons ({:?}) in {:.2} s on {} threads = {:.3e} photons/s",
@@ -143,19 +349,10 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
         );
     }
-    if a.profile {
-        eprint!("{}", crate::report::profile::table(&summary));
-    }
-    eprintln!(
-        "tally digest {}; outputs in {}",
-        summary.tally_digest,
-        out.display()
-    );
-    if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?
+    if !summary.complete {
+        eprintln!(
+            "partial: {} of {} photons; figures are scaled to the whole run",
+            summary.photons, scene.run.photons
         );
     }
-    Ok(())
 }

@@ -15,6 +15,8 @@ pub struct LoadedConfig {
     pub dir: PathBuf,
     /// The file stem, used as the scene's name and the default output directory.
     pub name: String,
+    /// The config with overrides applied, as TOML (stored in tally files).
+    pub resolved_toml: String,
 }
 
 /// Load `path` and apply `overrides` (each `dotted.path=value`).
@@ -22,27 +24,44 @@ pub fn load_config(path: &Path, overrides: &[String]) -> Result<LoadedConfig, Er
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::input(format!("{file}: cannot read config: {e}")))?;
-    let mut tree: toml::Table =
-        toml::from_str(&text).map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
-    // Deserialise once from text, so that unknown fields and wrong types get line/column.
-    let _checked: Config =
-        toml::from_str(&text).map_err(|e| Error::input(format!("{file}: {e}")))?;
-    for ov in overrides {
-        apply_override(&mut tree, ov)
-            .map_err(|e| Error::input(format!("{file}: --set {ov}: {e}")))?;
-    }
-    let config = Config::deserialize(toml::Value::Table(tree))
-        .map_err(|e| Error::input(format!("{file}: after --set overrides: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "scene".into());
+    load_config_text(&text, path, &dir, &name, overrides)
+}
+
+/// Parse config `text` as if read from `path`, with data paths relative to `dir`.
+pub fn load_config_text(
+    text: &str,
+    path: &Path,
+    dir: &Path,
+    name: &str,
+    overrides: &[String],
+) -> Result<LoadedConfig, Error> {
+    let file = path.display().to_string();
+    let mut tree: toml::Table =
+        toml::from_str(text).map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
+    // Deserialise once from text, so that unknown fields and wrong types get line/column.
+    let _checked: Config =
+        toml::from_str(text).map_err(|e| Error::input(format!("{file}: {e}")))?;
+    for ov in overrides {
+        apply_override(&mut tree, ov)
+            .map_err(|e| Error::input(format!("{file}: --set {ov}: {e}")))?;
+    }
+    let resolved_toml =
+        toml::to_string(&tree).map_err(|e| Error::runtime(format!("{file}: {e}")))?;
+    let config = Config::deserialize(toml::Value::Table(tree))
+        .map_err(|e| Error::input(format!("{file}: after --set overrides: {e}")))?;
+    // data paths must keep working from any working directory (reports of tally files)
+    let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
     Ok(LoadedConfig {
         config,
         path: path.to_path_buf(),
         dir,
-        name,
+        name: name.to_string(),
+        resolved_toml,
     })
 }
 

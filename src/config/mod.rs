@@ -7,5 +7,5 @@ pub mod load;
 pub mod overrides;
 pub mod types;
 
-pub use load::{load_config, LoadedConfig};
+pub use load::{load_config, load_config_text, LoadedConfig};
 pub use types::*;

@@ -43,6 +43,19 @@ pub fn run_pipeline(
     stop: &AtomicBool,
     on_batch: &(dyn Fn(u64) + Sync),
 ) -> RunResult {
+    run_pipeline_from(scene, threads, batches, None, stop, &mut |t, _| on_batch(t))
+}
+
+/// As `run_pipeline`, continuing `resume` (a checkpoint holding the batches before
+/// `batches.start`); `on_batch(photons, tally)` sees the tally after each batch.
+pub fn run_pipeline_from(
+    scene: &Scene,
+    threads: usize,
+    batches: std::ops::Range<u64>,
+    resume: Option<RunTally>,
+    stop: &AtomicBool,
+    on_batch: &mut dyn FnMut(u64, &RunTally),
+) -> RunResult {
     let start = Instant::now();
     let threads = threads.max(1);
     let bins = scene.grid.bins;
@@ -62,12 +75,14 @@ pub fn run_pipeline(
     }
     let (work_tx, work_rx) = bounded::<Work>(threads + 1);
     let (done_tx, done_rx) = bounded::<(Work, StageCounters)>(pool);
-    let mut tally = RunTally::new(
-        bins,
-        scene.layout.blocks,
-        scene.figures.len(),
-        scene.fixed_scale(),
-    );
+    let mut tally = resume.unwrap_or_else(|| {
+        RunTally::new(
+            bins,
+            scene.layout.blocks,
+            scene.figures.len(),
+            scene.fixed_scale(),
+        )
+    });
     let mut counters = StageCounters::default();
     let mut interrupted = false;
 
@@ -142,7 +157,7 @@ pub fn run_pipeline(
                 detect(&w.exits, scene, &mut scratch_tally);
                 tally.add_batch(&scratch_tally);
                 counters.detection.record(t, w.exits.len());
-                on_batch(w.exits.photons);
+                on_batch(w.exits.photons, &tally);
                 let _ = free_tx.send(w);
                 next += 1;
             }

@@ -7,6 +7,6 @@ pub mod scalar;
 pub mod trace;
 
 pub use counters::StageCounters;
-pub use driver::{run_pipeline, RunResult};
-pub use scalar::run_scalar;
+pub use driver::{run_pipeline, run_pipeline_from, RunResult};
+pub use scalar::{run_scalar, run_scalar_from};
 pub use trace::trace_batch;

@@ -71,6 +71,19 @@ pub fn run_scalar(
     stop: &AtomicBool,
     on_batch: &(dyn Fn(u64) + Sync),
 ) -> RunResult {
+    run_scalar_from(scene, threads, batches, None, stop, &mut |t, _| on_batch(t))
+}
+
+/// As `run_scalar`, continuing `resume` (a checkpoint holding the batches before
+/// `batches.start`); `on_batch(photons, tally)` sees the tally after each batch.
+pub fn run_scalar_from(
+    scene: &Scene,
+    threads: usize,
+    batches: std::ops::Range<u64>,
+    resume: Option<RunTally>,
+    stop: &AtomicBool,
+    on_batch: &mut dyn FnMut(u64, &RunTally),
+) -> RunResult {
     let start = Instant::now();
     let threads = threads.max(1);
     let bins = scene.grid.bins;
@@ -84,7 +97,8 @@ pub fn run_scalar(
             .expect("free list open");
     }
     let (done_tx, done_rx) = bounded::<BatchTally>(pool);
-    let mut tally = RunTally::new(bins, blocks, figures, scene.fixed_scale());
+    let mut tally =
+        resume.unwrap_or_else(|| RunTally::new(bins, blocks, figures, scene.fixed_scale()));
     let mut counters = StageCounters::default();
     let mut interrupted = false;
     std::thread::scope(|s| {
@@ -127,7 +141,7 @@ pub fn run_scalar(
             pending.insert(t.batch_id, t);
             while let Some(t) = pending.remove(&want) {
                 tally.add_batch(&t);
-                on_batch(t.photons);
+                on_batch(t.photons, &tally);
                 let _ = free_tx.send(t);
                 want += 1;
             }

@@ -16,7 +16,10 @@ pub struct Summary {
     pub config: String,
     pub description: Option<String>,
     pub estimator: crate::config::Estimator,
+    /// Photons traced (in this tally).
     pub photons: u64,
+    /// Photons of the whole run; figures of a partial tally are scaled to it.
+    pub photons_total: u64,
     pub seed: u64,
     pub threads: usize,
     pub batches: u64,
@@ -110,7 +113,16 @@ pub fn figure_colour(tally: &RunTally, f: usize) -> Option<FigureColour> {
 }
 
 pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summary {
-    let t = &result.tally;
+    // a partial tally (shard, checkpoint) is scaled to estimate the whole run
+    let scaled;
+    let t = if result.tally.photons > 0 && result.tally.photons < scene.run.photons {
+        scaled = result
+            .tally
+            .scaled(scene.run.photons as f64 / result.tally.photons as f64);
+        &scaled
+    } else {
+        &result.tally
+    };
     let mut ledger = BTreeMap::new();
     let mut ledger_se = BTreeMap::new();
     for (i, name) in LEDGER_TERMS.iter().enumerate().take(9) {
@@ -118,7 +130,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         ledger_se.insert(name.to_string(), se(t, i));
     }
     ledger.insert("relative_imbalance".into(), relative_imbalance(t));
-    let n = t.photons.max(1) as f64;
+    let n = scene.run.photons.max(1) as f64;
     let mut detectors = BTreeMap::new();
     for d in &scene.layout.detectors {
         let f = scene
@@ -199,6 +211,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         batches: t.batches,
         wall_s: result.wall_s,
         photons_per_s: t.photons as f64 / result.wall_s.max(1e-9),
+        photons_total: scene.run.photons,
         grid: scene.grid.clone(),
         ledger,
         ledger_std_error: ledger_se,

@@ -401,6 +401,8 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
 
     Ok(Scene {
         name: loaded.name.clone(),
+        config_toml: loaded.resolved_toml.clone(),
+        config_dir: loaded.dir.clone(),
         description: c.description.clone(),
         grid,
         lambda_nm,

@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod entities;
+pub mod hash;
 pub mod source;
 pub mod spectra;
 pub mod surface;
@@ -50,6 +51,9 @@ pub struct ColourZone {
 
 pub struct Scene {
     pub name: String,
+    /// The resolved config and its data directory (for tally headers and reports).
+    pub config_toml: String,
+    pub config_dir: std::path::PathBuf,
     pub description: Option<String>,
     pub grid: SpectralGrid,
     pub lambda_nm: Vec<f64>,

@@ -1,10 +1,10 @@
 //! The common spectral grid: uniform bins in vacuum wavelength (nm). Every spectral
 //! quantity of the scene is resampled onto it before tracing.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Uniform bins spanning `[lo_nm, hi_nm]`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpectralGrid {
     pub lo_nm: f64,
     pub hi_nm: f64,

@@ -2,8 +2,10 @@
 //! totals with sums and sums of squares per batch, so every figure has a standard error
 //! (MCML's A and Ae). Tallies merge with `+=`.
 
+pub mod codec;
 pub mod digest;
 pub mod figures;
+pub mod file;
 pub mod fixed;
 pub mod layout;
 pub mod moments;

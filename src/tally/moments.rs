@@ -244,6 +244,19 @@ impl RunTally {
             .collect()
     }
 
+    /// Every total times `f` (errors times `f` too): a partial tally of n of N photons,
+    /// scaled by N / n, estimates the whole run. For reports only; not exact.
+    pub fn scaled(&self, f: f64) -> RunTally {
+        let mut t = self.clone();
+        let s = |v: &mut i128, k: f64| *v = (*v as f64 * k) as i128;
+        t.sum.iter_mut().for_each(|v| s(v, f));
+        t.sum_sq_per_n.iter_mut().for_each(|v| s(v, f * f));
+        t.ledger_sum.iter_mut().for_each(|v| s(v, f));
+        t.ledger_sum_sq_per_n.iter_mut().for_each(|v| s(v, f * f));
+        t.figures.values.iter_mut().for_each(|v| s(v, f));
+        t
+    }
+
     /// Merge `o` into this tally; refuses overlapping batches.
     pub fn merge(&mut self, o: &RunTally) -> Result<(), String> {
         if self.bins != o.bins

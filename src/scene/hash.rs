@@ -1,0 +1,79 @@
+//! A digest of the built scene: everything that shapes the tallies (grid, media tables,
+//! yield matrices, geometry, surfaces, sources, detector layout), but not the run's photon
+//! count or seed. Tallies of different scenes must never be merged.
+
+use super::Scene;
+
+struct Fnv(u64);
+
+impl Fnv {
+    fn bytes(&mut self, b: &[u8]) {
+        for x in b {
+            self.0 ^= *x as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn floats(&mut self, v: &[f64]) {
+        for x in v {
+            self.bytes(&x.to_bits().to_le_bytes());
+        }
+    }
+    fn text(&mut self, s: &str) {
+        self.bytes(&(s.len() as u64).to_le_bytes());
+        self.bytes(s.as_bytes());
+    }
+}
+
+pub fn scene_hash(scene: &Scene) -> String {
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    h.floats(&[scene.grid.lo_nm, scene.grid.hi_nm, scene.grid.bins as f64]);
+    for m in &scene.media {
+        h.floats(&[m.refractive_index, m.phase.g()]);
+        h.floats(&m.mu_t_per_mm);
+        h.floats(&m.scatter_albedo);
+        h.floats(&m.phosphor_albedo);
+        h.floats(&m.binder_albedo);
+        if let Some(f) = &m.fluorescence {
+            h.floats(&f.photon_yield);
+        }
+    }
+    for b in &scene.bodies {
+        h.text(&format!("{}{:?}", b.name, b.shape));
+    }
+    for s in &scene.surfaces {
+        h.text(&format!(
+            "{}{:?}{:?}{}",
+            s.name, s.planar, s.reflection, s.priority
+        ));
+        h.floats(&s.reflectance);
+    }
+    for s in &scene.sources {
+        h.text(&format!("{}{:?}{}", s.name, s.shape, s.region));
+        h.floats(&[s.power_w]);
+        h.floats(&s.spectrum);
+    }
+    h.text(&layout_text(scene));
+    h.text(&format!("{:?}", scene.run.estimator));
+    format!("{:016x}", h.0)
+}
+
+/// The detector layout as text (header field and digest input).
+pub fn layout_text(scene: &Scene) -> String {
+    let mut s = format!(
+        "blocks {}; figures {:?};",
+        scene.layout.blocks, scene.figures.names
+    );
+    for d in &scene.layout.detectors {
+        s.push_str(&format!(
+            " {}: {:?} at {}+{};",
+            d.name, d.spec, d.first_block, d.blocks
+        ));
+    }
+    s
+}
+
+pub fn layout_digest(scene: &Scene) -> String {
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    h.text(&layout_text(scene));
+    format!("{:016x}", h.0)
+}
