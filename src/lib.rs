@@ -38,5 +38,6 @@ pub mod spectrum;
 pub mod stats;
 pub mod systems;
 pub mod tally;
+pub mod validate;
 
 pub use error::Error;

@@ -1,6 +1,7 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
 pub mod run;
+pub mod validate;
 
 use clap::{Parser, Subcommand};
 
@@ -19,6 +20,8 @@ pub struct Cli {
 pub enum Command {
     /// Trace a scene and write summary.json, the map PNG and CSV spectra.
     Run(run::RunArgs),
+    /// Run the validation cases (configs/validation/) and print reference vs measured.
+    Validate(validate::ValidateArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -33,6 +36,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     };
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
+        Command::Validate(a) => validate::validate(&a),
     };
     match res {
         Ok(()) => 0,

@@ -6,6 +6,8 @@
 pub mod load;
 pub mod overrides;
 pub mod types;
+pub mod validation;
 
 pub use load::{load_config, LoadedConfig};
 pub use types::*;
+pub use validation::{ExpectConfig, Tolerance, ValidationConfig};

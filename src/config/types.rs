@@ -25,6 +25,12 @@ pub struct Config {
     pub detector: BTreeMap<String, DetectorConfig>,
     #[serde(default)]
     pub colour: Option<ColourConfig>,
+    /// Validation cases only (`configs/validation/`): how `fluoray validate` runs them.
+    #[serde(default)]
+    pub validation: Option<super::ValidationConfig>,
+    /// Validation cases only: quantities with reference values and tolerance rules.
+    #[serde(default)]
+    pub expect: BTreeMap<String, super::ExpectConfig>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -149,9 +155,13 @@ pub struct SourceConfig {
     /// Rectangle centre or beam/point position, mm.
     #[serde(default)]
     pub position_mm: [f64; 3],
-    /// Rectangle side lengths along x and y, mm (the rectangle faces +z).
+    /// Rectangle side lengths along x and y, mm.
     #[serde(default)]
     pub size_mm: Option<[f64; 2]>,
+    /// Rectangle normal: [0, 0, 1] (default, emits towards +z) or [0, 0, -1] (emits
+    /// towards -z, e.g. diffuse illumination of a slab from above).
+    #[serde(default)]
+    pub normal: Option<[f64; 3]>,
     /// Pencil beam direction (normalised on load).
     #[serde(default)]
     pub direction: Option<[f64; 3]>,
@@ -168,7 +178,7 @@ pub struct SourceConfig {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum SourceKind {
-    /// Lambertian emitter, rectangle in a plane z = const facing +z.
+    /// Lambertian emitter, rectangle in a plane z = const facing +z (or -z, see `normal`).
     Rectangle,
     /// Collimated beam from one point.
     Pencil,
@@ -189,7 +199,8 @@ pub struct BodyConfig {
     /// Cylinder radius, mm.
     #[serde(default)]
     pub radius_mm: Option<f64>,
-    /// Bottom and top planes, mm (all shapes are z-aligned).
+    /// Bottom and top planes, mm (all shapes are z-aligned). A slab may be semi-infinite:
+    /// `z_min_mm = -inf` or `z_max_mm = inf`; light reaching infinity escapes the scene.
     pub z_min_mm: f64,
     pub z_max_mm: f64,
     /// Binder (host) refractive index.
@@ -200,6 +211,26 @@ pub struct BodyConfig {
     /// A particle suspension in the binder (phosphor grains or any scatterer).
     #[serde(default)]
     pub phosphor: Option<ParticlesConfig>,
+    /// Or a scattering (and optionally fluorescent) medium given directly by its
+    /// coefficients (the classic benchmark slabs); exclusive with `phosphor`.
+    #[serde(default)]
+    pub scattering: Option<ScatteringConfig>,
+}
+
+/// A medium given by its coefficients rather than by grains: scattering mu_s with a
+/// Henyey-Greenstein phase function, plus absorption by a fluorophore that may re-emit.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScatteringConfig {
+    /// Scattering coefficient, 1/mm.
+    pub mu_s_per_mm: SpectrumConfig,
+    /// Henyey-Greenstein asymmetry g.
+    pub g: f64,
+    /// Absorption by the fluorophore, 1/mm (excites `fluorescence`; heat without it).
+    #[serde(default = "zero_spectrum")]
+    pub fluorophore_absorption_per_mm: SpectrumConfig,
+    #[serde(default)]
+    pub fluorescence: Option<FluorescenceConfig>,
 }
 
 fn zero_spectrum() -> SpectrumConfig {
@@ -333,6 +364,19 @@ pub struct DetectorConfig {
     /// Polar-angle bins of escape detectors (0-180 degrees from +z).
     #[serde(default)]
     pub bins: Option<usize>,
+    /// escape_hemisphere: which way the escaping light travels.
+    #[serde(default)]
+    pub hemisphere: Option<Hemisphere>,
+}
+
+/// The half-space of directions an escape_hemisphere detector collects.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Hemisphere {
+    /// Travelling towards +z (d.z >= 0).
+    Up,
+    /// Travelling towards -z.
+    Down,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -344,6 +388,10 @@ pub enum DetectorKind {
     SurfaceSpectrum,
     /// Spectrum of light leaving the scene, by polar angle.
     EscapeAngle,
+    /// Spectrum of light leaving the scene into one hemisphere (up or down), its direct
+    /// part (never scattered: specular reflection, unscattered transmission) and its
+    /// diffuse part separately.
+    EscapeHemisphere,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -8,8 +8,9 @@ use crate::tally::{DetectorSlot, DetectorSpec, RunTally};
 use std::fmt::Write;
 use std::path::Path;
 
-/// spectra.csv: per bin, power (W) emitted, escaped, escaped direct, and per surface
-/// spectrum detector, each with `_se`.
+/// spectra.csv: per bin, power (W) emitted, escaped, escaped direct, per surface spectrum
+/// detector, and the direct and diffuse parts of escape_hemisphere detectors, each with
+/// `_se`.
 pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Error> {
     let nb = scene.grid.bins;
     let mut cols: Vec<(String, usize)> = vec![
@@ -18,8 +19,15 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
         ("escaped_direct_w".into(), BLOCK_ESCAPED_DIRECT),
     ];
     for d in &scene.layout.detectors {
-        if let DetectorSpec::SurfaceSpectrum { .. } = d.spec {
-            cols.push((format!("{}_w", d.name), d.first_block));
+        match d.spec {
+            DetectorSpec::SurfaceSpectrum { .. } => {
+                cols.push((format!("{}_w", d.name), d.first_block))
+            }
+            DetectorSpec::EscapeHemisphere { .. } => {
+                cols.push((format!("{}_direct_w", d.name), d.first_block));
+                cols.push((format!("{}_diffuse_w", d.name), d.first_block + 1));
+            }
+            _ => {}
         }
     }
     let mut s = String::from("lambda_nm,bin_lo_nm,bin_hi_nm");

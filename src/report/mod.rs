@@ -48,7 +48,8 @@ pub fn write_outputs(
                     &out_dir.join(format!("{}.csv", d.name)),
                 )?;
             }
-            crate::tally::DetectorSpec::SurfaceSpectrum { .. } => {}
+            crate::tally::DetectorSpec::SurfaceSpectrum { .. }
+            | crate::tally::DetectorSpec::EscapeHemisphere { .. } => {}
         }
     }
     let json = serde_json::to_vec_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?;

@@ -28,6 +28,9 @@ pub struct Summary {
     pub photon_number: PhotonNumber,
     pub colour: ColourSummary,
     pub detectors: BTreeMap<String, DetectorSummary>,
+    /// Every figure (built-in blocks, detectors, their direct/diffuse parts and angle bins,
+    /// the central zone): power, flux and chromaticity, each with its standard error.
+    pub figures: BTreeMap<String, FigureColour>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
     pub profile: StageCounters,
@@ -77,6 +80,7 @@ pub struct DetectorSummary {
     pub power_w: f64,
     pub power_w_std_error: f64,
     pub xy: Option<[f64; 2]>,
+    pub xy_std_error: Option<[f64; 2]>,
 }
 
 fn xyz_of(t: [f64; COMPONENTS]) -> Xyz {
@@ -91,12 +95,18 @@ fn rgb_of(t: [f64; COMPONENTS]) -> [f64; 3] {
     xyz_to_linear_srgb(xyz_of(t))
 }
 
-/// Colour and power of figure `f`, with jackknife errors.
+/// Colour and power of figure `f`, with jackknife errors (xy NaN where it holds no light).
 pub fn figure_colour(tally: &RunTally, f: usize) -> Option<FigureColour> {
     let g = &tally.figures;
     let (power_w, power_se) = g.derived(f, |t| Some(t[0]))?;
-    let (x, xse) = g.derived(f, |t| xyz_of(t).chromaticity().map(|c| c[0]))?;
-    let (y, yse) = g.derived(f, |t| xyz_of(t).chromaticity().map(|c| c[1]))?;
+    // no light: no chromaticity (NaN, written as null), but the power still counts
+    let none = (f64::NAN, f64::NAN);
+    let (x, xse) = g
+        .derived(f, |t| xyz_of(t).chromaticity().map(|c| c[0]))
+        .unwrap_or(none);
+    let (y, yse) = g
+        .derived(f, |t| xyz_of(t).chromaticity().map(|c| c[1]))
+        .unwrap_or(none);
     Some(FigureColour {
         power_w,
         power_w_std_error: power_se,
@@ -130,6 +140,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
             crate::tally::DetectorSpec::SurfaceMap { .. } => "surface_map",
             crate::tally::DetectorSpec::SurfaceSpectrum { .. } => "surface_spectrum",
             crate::tally::DetectorSpec::EscapeAngle { .. } => "escape_angle",
+            crate::tally::DetectorSpec::EscapeHemisphere { .. } => "escape_hemisphere",
         };
         detectors.insert(
             d.name.clone(),
@@ -138,6 +149,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
                 power_w: p,
                 power_w_std_error: pse,
                 xy: xyz_of(t.figures.total(f)).chromaticity(),
+                xy_std_error: figure_colour(t, f).map(|c| c.xy_std_error),
             },
         );
     }
@@ -206,6 +218,13 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         },
         colour: ColourSummary { central, total },
         detectors,
+        figures: scene
+            .figures
+            .names
+            .iter()
+            .enumerate()
+            .filter_map(|(f, name)| Some((name.clone(), figure_colour(t, f)?)))
+            .collect(),
         segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
         interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
         profile: result.counters,

@@ -32,9 +32,9 @@ pub fn build_scene(loaded: &LoadedConfig) -> Result<Scene, Error> {
     })
 }
 
-type Fail = (String, String);
+pub(super) type Fail = (String, String);
 
-fn fail<T>(field: impl Into<String>, msg: impl Into<String>) -> Result<T, Fail> {
+pub(super) fn fail<T>(field: impl Into<String>, msg: impl Into<String>) -> Result<T, Fail> {
     Err((field.into(), msg.into()))
 }
 
@@ -62,7 +62,7 @@ fn index(field: &str, n: f64) -> Result<f64, Fail> {
     }
 }
 
-fn resolve(field: &str, s: &SpectrumConfig, dir: &Path) -> Result<SpectralFn, Fail> {
+pub(super) fn resolve(field: &str, s: &SpectrumConfig, dir: &Path) -> Result<SpectralFn, Fail> {
     SpectralFn::resolve(s, dir).map_err(|e| (field.to_string(), e))
 }
 
@@ -100,7 +100,9 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
     }
     let source_range = range;
     for (name, b) in &c.body {
-        if let Some(fl) = b.phosphor.as_ref().and_then(|p| p.fluorescence.as_ref()) {
+        let fl = b.phosphor.as_ref().and_then(|p| p.fluorescence.as_ref());
+        let fl = fl.or(b.scattering.as_ref().and_then(|s| s.fluorescence.as_ref()));
+        if let Some(fl) = fl {
             let r = match &fl.yield_matrix {
                 YieldConfig::Parametric { parametric: p } => {
                     let half = 4.29 * p.emission_fwhm_nm / (8.0 * std::f64::consts::LN_2).sqrt();
@@ -235,9 +237,22 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                     "a rectangle source needs size_mm = [x, y]".to_string(),
                 ))?;
                 positive(&format!("{p}.size_mm"), sz[0].min(sz[1]))?;
+                let normal = match s.normal {
+                    None => DVec3::Z,
+                    Some([x, y, z]) if x == 0.0 && y == 0.0 && z != 0.0 && z.is_finite() => {
+                        DVec3::new(0.0, 0.0, z.signum())
+                    }
+                    Some(n) => {
+                        return fail(
+                            format!("{p}.normal"),
+                            format!("= {n:?}: a rectangle lies in z = const, so its normal is [0, 0, 1] or [0, 0, -1]"),
+                        )
+                    }
+                };
                 SourceShape::Rectangle {
                     centre: pos,
                     half: [sz[0] / 2.0, sz[1] / 2.0],
+                    normal,
                 }
             }
             SourceKind::Pencil => {
@@ -346,6 +361,16 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                     std::iter::once(d.first_block + a),
                 );
             }
+        }
+        if let DetectorSpec::EscapeHemisphere { .. } = d.spec {
+            figures.add(
+                &format!("{}.direct", d.name),
+                std::iter::once(d.first_block),
+            );
+            figures.add(
+                &format!("{}.diffuse", d.name),
+                std::iter::once(d.first_block + 1),
+            );
         }
     }
     let colour = match &c.colour {
@@ -491,10 +516,19 @@ fn csv_header_range(text: &str) -> Option<(f64, f64)> {
 
 fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, Fail> {
     let (z0, z1) = (b.z_min_mm, b.z_max_mm);
-    if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
+    if !(z1 > z0) {
         return fail(
             format!("{p}.z_max_mm"),
             format!("= {z1}: must be above z_min_mm = {z0}"),
+        );
+    }
+    // a semi-infinite slab is allowed (light reaching infinity escapes); other shapes and
+    // a slab infinite on both sides are not
+    let infinite = !z0.is_finite() || !z1.is_finite();
+    if infinite && (b.shape != ShapeKind::Slab || !(z0.is_finite() || z1.is_finite())) {
+        return fail(
+            format!("{p}.z_min_mm"),
+            format!("= {z0}, z_max_mm = {z1}: only a slab may be semi-infinite, on one side"),
         );
     }
     let [cx, cy] = b.centre_mm;
@@ -534,6 +568,22 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
         .bin_average(grid)
         .map_err(|e| (f, e))?;
     let nb = grid.bins;
+    if let Some(sc) = &b.scattering {
+        if b.phosphor.is_some() {
+            return fail(
+                format!("{p}.scattering"),
+                "give the medium as phosphor grains or by coefficients, not both",
+            );
+        }
+        return super::coefficients::coefficient_medium(
+            &format!("{p}.scattering"),
+            n,
+            sc,
+            mu_a_binder,
+            grid,
+            dir,
+        );
+    }
     let Some(ph) = &b.phosphor else {
         return Ok(Medium::from_coefficients(
             n,
@@ -571,41 +621,7 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
     }
     let fluorescence = match &ph.fluorescence {
         None => None,
-        Some(fl) => {
-            let r = format!("{q}.fluorescence");
-            if !(0.0..=1.0).contains(&fl.quantum_yield) {
-                return fail(
-                    format!("{r}.quantum_yield"),
-                    format!("= {}: must be in [0, 1]", fl.quantum_yield),
-                );
-            }
-            let m = match &fl.yield_matrix {
-                YieldConfig::Parametric { parametric } => {
-                    positive(
-                        &format!("{r}.yield_matrix.parametric.emission_fwhm_nm"),
-                        parametric.emission_fwhm_nm,
-                    )?;
-                    YieldMatrix::parametric(grid, parametric, fl.quantum_yield)
-                }
-                YieldConfig::Csv(path) => {
-                    let full = dir.join(path);
-                    let text = std::fs::read_to_string(&full).map_err(|e| {
-                        (
-                            format!("{r}.yield_matrix"),
-                            format!("{}: cannot read: {e}", full.display()),
-                        )
-                    })?;
-                    YieldMatrix::from_csv_text(
-                        grid,
-                        &text,
-                        &full.display().to_string(),
-                        fl.quantum_yield,
-                        fl.allow_anti_stokes,
-                    )
-                }
-            };
-            Some(m.map_err(|e| (format!("{r}.yield_matrix"), e))?)
-        }
+        Some(fl) => Some(fluorescence(&format!("{q}.fluorescence"), fl, grid, dir)?),
     };
     Ok(Medium::from_coefficients(
         n,
@@ -615,6 +631,47 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
         phase,
         fluorescence,
     ))
+}
+
+/// The yield matrix of a fluorescence table at dotted path `r`.
+pub(super) fn fluorescence(
+    r: &str,
+    fl: &FluorescenceConfig,
+    grid: &SpectralGrid,
+    dir: &Path,
+) -> Result<YieldMatrix, Fail> {
+    if !(0.0..=1.0).contains(&fl.quantum_yield) {
+        return fail(
+            format!("{r}.quantum_yield"),
+            format!("= {}: must be in [0, 1]", fl.quantum_yield),
+        );
+    }
+    let m = match &fl.yield_matrix {
+        YieldConfig::Parametric { parametric } => {
+            positive(
+                &format!("{r}.yield_matrix.parametric.emission_fwhm_nm"),
+                parametric.emission_fwhm_nm,
+            )?;
+            YieldMatrix::parametric(grid, parametric, fl.quantum_yield)
+        }
+        YieldConfig::Csv(path) => {
+            let full = dir.join(path);
+            let text = std::fs::read_to_string(&full).map_err(|e| {
+                (
+                    format!("{r}.yield_matrix"),
+                    format!("{}: cannot read: {e}", full.display()),
+                )
+            })?;
+            YieldMatrix::from_csv_text(
+                grid,
+                &text,
+                &full.display().to_string(),
+                fl.quantum_yield,
+                fl.allow_anti_stokes,
+            )
+        }
+    };
+    m.map_err(|e| (format!("{r}.yield_matrix"), e))
 }
 
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, Fail> {
@@ -689,6 +746,13 @@ fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec
                 );
             }
             DetectorSpec::EscapeAngle { bins }
+        }
+        DetectorKind::EscapeHemisphere => {
+            let hemisphere = d.hemisphere.ok_or((
+                format!("{p}.hemisphere"),
+                "an escape_hemisphere detector names its hemisphere: up or down".to_string(),
+            ))?;
+            DetectorSpec::EscapeHemisphere { hemisphere }
         }
     })
 }

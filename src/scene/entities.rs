@@ -92,7 +92,13 @@ pub fn emitter_regions(world: &hecs::World) -> Result<Vec<(String, Option<u16>)>
             } else {
                 let (lo, hi) = b.shape.bounds();
                 let on_face = (o.0.z == lo.z || o.0.z == hi.z) && {
-                    let inner = DVec3::new(o.0.x, o.0.y, 0.5 * (lo.z + hi.z));
+                    // a point inside, also for a semi-infinite slab
+                    let z = match (lo.z.is_finite(), hi.z.is_finite()) {
+                        (true, true) => 0.5 * (lo.z + hi.z),
+                        (true, false) => lo.z + 1.0,
+                        _ => hi.z - 1.0,
+                    };
+                    let inner = DVec3::new(o.0.x, o.0.y, z);
                     b.shape.contains(inner)
                 };
                 if on_face {

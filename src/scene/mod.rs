@@ -4,10 +4,13 @@
 //! build step queries and cross-checks them.
 
 pub mod build;
+pub mod coefficients;
 pub mod entities;
 pub mod source;
 pub mod spectra;
 pub mod surface;
+#[cfg(test)]
+pub mod test_support;
 
 pub use build::build_scene;
 pub use source::{Source, SourceShape};

@@ -4,8 +4,12 @@ use glam::DVec3;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum SourceShape {
-    /// Lambertian rectangle in z = centre.z facing +z; half side lengths.
-    Rectangle { centre: DVec3, half: [f64; 2] },
+    /// Lambertian rectangle in z = centre.z facing `normal` (+z or -z); half side lengths.
+    Rectangle {
+        centre: DVec3,
+        half: [f64; 2],
+        normal: DVec3,
+    },
     /// Collimated beam.
     Pencil { origin: DVec3, direction: DVec3 },
     /// Isotropic point.

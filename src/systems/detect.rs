@@ -1,7 +1,8 @@
 //! Detection: bin one batch's exit records into its batch tally (maps, face spectra,
-//! escape by angle, built-in escaped/direct/emitted spectra) and its figures (power and
+//! escape by angle and by hemisphere (direct and diffuse apart), built-in escaped/direct/emitted spectra) and its figures (power and
 //! XYZ per detector and central zone). Runs on the collecting thread in batch order.
 
+use crate::config::Hemisphere;
 use crate::photon::{ExitBatch, ExitKind};
 use crate::scene::Scene;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
@@ -22,11 +23,20 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
                     tally.add(BLOCK_ESCAPED_DIRECT, row);
                 }
                 for d in &scene.layout.detectors {
-                    if let DetectorSpec::EscapeAngle { bins } = d.spec {
-                        let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
-                        let b =
-                            ((theta / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
-                        tally.add(d.first_block + b, row);
+                    match d.spec {
+                        DetectorSpec::EscapeAngle { bins } => {
+                            let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
+                            let b = ((theta / std::f64::consts::PI * bins as f64) as usize)
+                                .min(bins - 1);
+                            tally.add(d.first_block + b, row);
+                        }
+                        DetectorSpec::EscapeHemisphere { hemisphere } => {
+                            let up = exits.dir[r].z >= 0.0;
+                            if up == (hemisphere == Hemisphere::Up) {
+                                tally.add(d.first_block + exits.diffuse[r] as usize, row);
+                            }
+                        }
+                        _ => {}
                     }
                 }
             }

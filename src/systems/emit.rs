@@ -30,11 +30,15 @@ pub fn emit(
             .min(scene.sources.len() - 1);
         let src = &scene.sources[si];
         let (pos, dir) = match src.shape {
-            SourceShape::Rectangle { centre, half } => {
+            SourceShape::Rectangle {
+                centre,
+                half,
+                normal,
+            } => {
                 let (a, b) = (rng.uniform(), rng.uniform());
                 let p =
                     centre + DVec3::new((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1], 0.0);
-                (p, sample_lambertian(DVec3::Z, rng))
+                (p, sample_lambertian(normal, rng))
             }
             SourceShape::Pencil { origin, direction } => (origin, direction),
             SourceShape::Point { origin } => (origin, sample_isotropic(rng)),
@@ -57,5 +61,101 @@ pub fn emit(
         }
         ledger.emitted_w += weight_w;
         ledger.emitted_photons += super::photon_rate(weight_w, row, &scene.lambda_nm);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::test_support::scene_from_toml;
+    use crate::stats::chi2::{chi2_test, histogram, histogram_expected_from_cdf};
+
+    const SCENE: &str = r#"
+[run]
+estimator = "monochromatic"
+[grid]
+lo_nm = 400.0
+hi_nm = 520.0
+bins = 24
+[source.sky]
+kind = "rectangle"
+position_mm = [0.0, 0.0, 1.0]
+size_mm = [2.0, 1.0]
+normal = [0.0, 0.0, -1.0]
+power_w = 2.0
+spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
+"#;
+
+    /// Emit `n` photons in chunks, calling `each` on every chunk's batch.
+    fn emit_many(scene: &Scene, n: usize, seed: u64, mut each: impl FnMut(&PhotonBatch)) {
+        let mut batch = PhotonBatch::new(scene.grid.bins);
+        batch.rng = crate::rng::BatchRng::from_seed(seed);
+        let mut ledger = BatchLedger::default();
+        let mut emitted = vec![0.0; scene.grid.bins];
+        for _ in 0..n / 10_000 {
+            batch.clear();
+            emit(&mut batch, scene, 10_000, 1.0, &mut ledger, &mut emitted);
+            each(&batch);
+        }
+    }
+
+    #[test]
+    fn monochromatic_bins_follow_the_source_spectrum() {
+        let scene = scene_from_toml(SCENE);
+        let src = &scene.sources[0];
+        let n = 200_000;
+        let mut bins = Vec::with_capacity(n);
+        emit_many(&scene, n, 31, |b| {
+            bins.extend(b.bin.iter().map(|&k| k as f64));
+            for i in 0..b.len() {
+                // one bin carries the whole unit spectrum
+                assert_eq!(b.row(i)[b.bin[i] as usize], 1.0);
+            }
+        });
+        let edges: Vec<f64> = (0..=scene.grid.bins).map(|k| k as f64).collect();
+        let obs = histogram(bins.into_iter(), &edges);
+        let exp: Vec<f64> = src.spectrum.iter().map(|p| p * n as f64).collect();
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 1);
+        println!("source spectrum bins: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+    }
+
+    #[test]
+    fn polychromatic_packets_carry_the_source_spectrum() {
+        let text = SCENE.replace("monochromatic", "polychromatic");
+        let scene = scene_from_toml(&text);
+        emit_many(&scene, 10_000, 32, |b| {
+            for i in 0..b.len() {
+                assert_eq!(b.row(i), &scene.sources[0].spectrum[..]);
+            }
+        });
+    }
+
+    #[test]
+    fn downward_rectangle_is_lambertian_and_uniform() {
+        // three chi-square tests in this function: Sidak over 3
+        let scene = scene_from_toml(SCENE);
+        let n = 200_000;
+        let (mut cos, mut x, mut y) = (Vec::new(), Vec::new(), Vec::new());
+        emit_many(&scene, n, 33, |b| {
+            for i in 0..b.len() {
+                assert!((b.pos[i].z - 1.0).abs() < 1e-15 && b.dir[i].z < 0.0);
+                cos.push(-b.dir[i].z);
+                x.push(b.pos[i].x);
+                y.push(b.pos[i].y);
+            }
+        });
+        let edges: Vec<f64> = (0..=40).map(|i| i as f64 / 40.0).collect();
+        let obs = histogram(cos.into_iter(), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |c| c * c, n as f64);
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 3);
+        assert!(r.passed, "cos theta about -z\n{}", r.table);
+        for (v, half) in [(x, 1.0), (y, 0.5)] {
+            let edges: Vec<f64> = (0..=20).map(|i| -half + half * i as f64 / 10.0).collect();
+            let obs = histogram(v.into_iter(), &edges);
+            let exp = histogram_expected_from_cdf(&edges, |u| (u + half) / (2.0 * half), n as f64);
+            let r = chi2_test(&obs, &exp, 5.0, 0.01, 3);
+            assert!(r.passed, "position\n{}", r.table);
+        }
     }
 }

@@ -119,3 +119,110 @@ pub fn interact(
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::test_support::scene_from_toml;
+    use crate::stats::chi2::{chi2_test, histogram};
+    use glam::DVec3;
+
+    fn scene(estimator: &str) -> Scene {
+        scene_from_toml(&format!(
+            r#"
+[run]
+estimator = "{estimator}"
+roulette_weight = 0.0
+[grid]
+lo_nm = 400.0
+hi_nm = 700.0
+bins = 30
+[source.beam]
+kind = "pencil"
+position_mm = [0.0, 0.0, 2.0]
+direction = [0.0, 0.0, -1.0]
+power_w = 1.0
+spectrum = {{ gaussian = {{ peak_nm = 450.0, fwhm_nm = 20.0 }} }}
+[body.slab]
+shape = "slab"
+z_min_mm = 0.0
+z_max_mm = 1.0
+refractive_index = 1.0
+[body.slab.scattering]
+mu_s_per_mm = 0.0
+g = 0.0
+fluorophore_absorption_per_mm = 10.0
+[body.slab.scattering.fluorescence]
+quantum_yield = 0.8
+yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 80.0, reference_excitation_nm = 450.0, peak_shift_per_nm = 0.3 }} }}
+"#
+        ))
+    }
+
+    /// `n` collided photons in bin `k` inside the slab.
+    fn collided(scene: &Scene, k: usize, n: usize, seed: u64) -> PhotonBatch {
+        let mut b = PhotonBatch::new(scene.grid.bins);
+        b.rng = crate::rng::BatchRng::from_seed(seed);
+        for _ in 0..n {
+            let i = b.push(DVec3::new(0.0, 0.0, 0.5), DVec3::NEG_Z, 1.0, k as u16, 1);
+            b.row_mut(i)[k] = 1.0;
+            b.fate[i] = Fate::Collided;
+        }
+        b
+    }
+
+    #[test]
+    fn monochromatic_re_emission_bins_follow_the_yield_row() {
+        // two excitation bins, two chi-square tests: Sidak over 2
+        let scene = scene("monochromatic");
+        let fl = scene.media[1].fluorescence.as_ref().unwrap();
+        let nb = scene.grid.bins;
+        for (t, k) in [2usize, 6].into_iter().enumerate() {
+            let n = 100_000;
+            let mut b = collided(&scene, k, n, 40 + t as u64);
+            let mut ledger = BatchLedger::default();
+            interact(&mut b, &scene, &mut ledger, &mut Vec::new());
+            for i in 0..n {
+                let j = b.bin[i] as usize;
+                // weight times QY lambda_k / lambda_j, exactly (Stokes)
+                let w = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
+                assert!(
+                    (b.weight[i] - w).abs() < 1e-15,
+                    "weight {} vs {w}",
+                    b.weight[i]
+                );
+                assert!(j >= k, "anti-Stokes re-emission");
+            }
+            let edges: Vec<f64> = (0..=nb).map(|j| j as f64).collect();
+            let obs = histogram(b.bin.iter().map(|&j| j as f64), &edges);
+            let qy = fl.quantum_yield[k];
+            let exp: Vec<f64> = (0..nb)
+                .map(|j| n as f64 * fl.photon_yield[k * nb + j] / qy)
+                .collect();
+            let r = chi2_test(&obs, &exp, 5.0, 0.01, 2);
+            println!("re-emission from bin {k}: p = {:.4}", r.p_value);
+            assert!(r.passed, "excitation bin {k}\n{}", r.table);
+        }
+    }
+
+    #[test]
+    fn polychromatic_re_emission_carries_the_energy_yield_row() {
+        let scene = scene("polychromatic");
+        let fl = scene.media[1].fluorescence.as_ref().unwrap();
+        let nb = scene.grid.bins;
+        let k = 3;
+        let mut b = collided(&scene, k, 100, 50);
+        let mut ledger = BatchLedger::default();
+        interact(&mut b, &scene, &mut ledger, &mut Vec::new());
+        let e = fl.energy_total[k];
+        for i in 0..b.len() {
+            assert!((b.weight[i] - e).abs() < 1e-14);
+            for j in 0..nb {
+                let want = fl.energy_yield[k * nb + j] / e;
+                assert!((b.row(i)[j] - want).abs() < 1e-14);
+            }
+        }
+        // what was not re-emitted is heat
+        assert!((ledger.heat_w - 100.0 * (1.0 - e)).abs() < 1e-12);
+    }
+}

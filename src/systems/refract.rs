@@ -123,3 +123,123 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The Fresnel split as the refraction stage runs it: at each angle of incidence the
+    //! share of photons reflected is the unpolarised Fresnel reflectance (chi-square on the
+    //! two cells, Sidak over the angles), directions obey the law of reflection and Snell's
+    //! law, and past the critical angle every photon is reflected.
+
+    use super::*;
+    use crate::config::FaceName;
+    use crate::scene::test_support::scene_from_toml;
+    use crate::stats::chi2::chi2_test;
+
+    const N: usize = 40_000;
+    const COS: [f64; 6] = [1.0, 0.9, 0.8, 0.6, 0.4, 0.15];
+
+    fn scene() -> Scene {
+        scene_from_toml(
+            r#"
+[grid]
+lo_nm = 500.0
+hi_nm = 510.0
+bins = 1
+[source.beam]
+kind = "pencil"
+position_mm = [0.0, 0.0, 2.0]
+direction = [0.0, 0.0, -1.0]
+power_w = 1.0
+spectrum = 1.0
+[body.slab]
+shape = "slab"
+z_min_mm = 0.0
+z_max_mm = 1.0
+refractive_index = 1.5
+"#,
+        )
+    }
+
+    /// Photons on the top face at incidence `cos_i`: leaving the slab (`leaving`, travelling
+    /// up from inside) or entering it (travelling down from the world).
+    fn at_top(cos_i: f64, leaving: bool, seed: u64) -> PhotonBatch {
+        let mut b = PhotonBatch::new(1);
+        b.rng = crate::rng::BatchRng::from_seed(seed);
+        let sin_i = (1.0 - cos_i * cos_i).sqrt();
+        let d = DVec3::new(sin_i, 0.0, if leaving { cos_i } else { -cos_i });
+        for _ in 0..N {
+            let i = b.push(DVec3::new(0.0, 0.0, 1.0), d, 1.0, 0, leaving as u16);
+            b.row_mut(i)[0] = 1.0;
+            b.fate[i] = Fate::AtInterface;
+            b.hit[i] = if leaving {
+                Hit::Exit {
+                    body: 0,
+                    face: FaceName::Top,
+                    normal: DVec3::Z,
+                }
+            } else {
+                Hit::Enter {
+                    body: 0,
+                    face: FaceName::Top,
+                    normal: DVec3::Z,
+                }
+            };
+        }
+        b
+    }
+
+    #[test]
+    fn fresnel_split_matches_the_reflectance() {
+        let scene = scene();
+        let tests = 2 * COS.len();
+        for leaving in [false, true] {
+            let (n1, n2) = if leaving { (1.5, 1.0) } else { (1.0, 1.5) };
+            for (a, &cos_i) in COS.iter().enumerate() {
+                let mut b = at_top(cos_i, leaving, 60 + a as u64 + 10 * leaving as u64);
+                let d_in = b.dir[0];
+                let mut exits = ExitBatch::default();
+                exits.clear(1);
+                refract(&mut b, &scene, &mut exits);
+                let r = fresnel_unpolarised(cos_i, n1, n2);
+                let mut reflected = 0.0;
+                for i in 0..N {
+                    let d = b.dir[i];
+                    let inside_before = leaving as u16;
+                    if b.region[i] == inside_before {
+                        reflected += 1.0;
+                        assert!((d - reflect(d_in, DVec3::Z)).length() < 1e-12);
+                    } else {
+                        // Snell: n1 sin_i = n2 sin_t, same azimuth, same side as travel
+                        let sin_t = (d.x * d.x + d.y * d.y).sqrt();
+                        assert!((n2 * sin_t - n1 * d_in.x).abs() < 1e-12);
+                        assert!(d.z * d_in.z > 0.0);
+                    }
+                    assert_eq!(b.weight[i], 1.0, "the split keeps the weight");
+                }
+                // an exit record for every photon that left the slab
+                let left = if leaving { N as f64 - reflected } else { 0.0 };
+                assert_eq!(exits.len() as f64, left);
+                if r >= 1.0 {
+                    assert_eq!(reflected, N as f64, "total internal reflection");
+                    continue;
+                }
+                let obs = [reflected, N as f64 - reflected];
+                let exp = [N as f64 * r, N as f64 * (1.0 - r)];
+                // two cells with fixed total: one degree of freedom; a cell expecting < 5
+                // would be pooled away, so keep N large enough that it does not
+                let res = chi2_test(&obs, &exp, 5.0, 0.01, tests);
+                println!(
+                    "{} cos_i = {cos_i}: R = {r:.5}, p = {:.4}",
+                    if leaving { "leaving" } else { "entering" },
+                    res.p_value
+                );
+                assert!(
+                    res.passed,
+                    "cos_i = {cos_i}, leaving = {leaving}\n{}",
+                    res.table
+                );
+            }
+        }
+    }
+}

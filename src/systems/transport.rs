@@ -61,9 +61,11 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
         let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
         let (dist, hit) = next_boundary(scene, region, p, d);
         let m = &scene.media[region as usize];
-        if matches!(hit, Hit::Escape) {
+        // nothing ahead at a finite distance: in a clear medium the photon leaves the scene
+        // (into a semi-infinite slab's depth, or parallel to a slab's faces)
+        if matches!(hit, Hit::Escape) || (m.clear && !dist.is_finite()) {
             batch.fate[i] = Fate::AtInterface;
-            batch.hit[i] = hit;
+            batch.hit[i] = Hit::Escape;
             continue;
         }
         if m.clear {
@@ -88,9 +90,9 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedge
         };
         let collided = t < dist;
         if !collided && !dist.is_finite() {
-            // flying parallel to a slab's faces in a clear bin: it never arrives anywhere
-            ledger.lost_w += batch.weight[i];
-            batch.fate[i] = Fate::Dead;
+            // no extinction in the packet's bins and no boundary ahead: it leaves the scene
+            batch.fate[i] = Fate::AtInterface;
+            batch.hit[i] = Hit::Escape;
             continue;
         }
         let step = if collided { t } else { dist };

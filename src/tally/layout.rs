@@ -1,7 +1,7 @@
 //! Where each detector's cells live in the flat tally array. Every cell group ("block") is
 //! one spectrum of `bins` values, so detectors are spectral everywhere.
 
-use crate::config::FaceName;
+use crate::config::{FaceName, Hemisphere};
 use serde::Serialize;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -22,6 +22,9 @@ pub enum DetectorSpec {
     SurfaceSpectrum { body: u16, face: FaceName },
     /// Spectrum leaving the scene per polar-angle bin (0-180 degrees from +z).
     EscapeAngle { bins: usize },
+    /// Spectrum leaving the scene into one hemisphere: block 0 its direct (never
+    /// scattered) part, block 1 its diffuse part.
+    EscapeHemisphere { hemisphere: Hemisphere },
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -39,6 +42,7 @@ impl DetectorSpec {
             DetectorSpec::SurfaceMap { nx, ny, .. } => nx * ny,
             DetectorSpec::SurfaceSpectrum { .. } => 1,
             DetectorSpec::EscapeAngle { bins } => bins,
+            DetectorSpec::EscapeHemisphere { .. } => 2,
         }
     }
 }
