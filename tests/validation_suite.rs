@@ -3,6 +3,7 @@
 //! exact to rounding, so fewer photons widen the error bars, not the rules. Also: a wrong
 //! reference fails the command (exit 1), a bad case or expectation is bad input (exit 2).
 
+use fluoray::cli::run::Engine;
 use fluoray::validate::{run_suite, table};
 use std::path::{Path, PathBuf};
 
@@ -12,7 +13,7 @@ fn cases() -> PathBuf {
 
 #[test]
 fn every_validation_case_passes_at_reduced_photons() {
-    let s = run_suite(&cases(), &[], Some(100_000), 2).expect("the suite runs");
+    let s = run_suite(&cases(), &[], Some(100_000), 2, Engine::Pipeline).expect("the suite runs");
     let text = table::render(&s);
     println!("{text}");
     assert!(s.passed, "{text}");
@@ -92,7 +93,7 @@ fn a_wrong_reference_fails_and_bad_input_is_exit_2() {
     let typo = case_dir(0.04, "reflect.drect");
     let d = typo.path().to_str().unwrap();
     assert_eq!(fluoray(&["validate", "--dir", d, "glass"]), 2);
-    let e = run_suite(Path::new(d), &[], None, 1)
+    let e = run_suite(Path::new(d), &[], None, 1, Engine::Pipeline)
         .unwrap_err()
         .to_string();
     assert!(

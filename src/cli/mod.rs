@@ -1,5 +1,6 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
+pub mod bench;
 pub mod run;
 pub mod validate;
 
@@ -22,6 +23,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run the validation cases (configs/validation/) and print reference vs measured.
     Validate(validate::ValidateArgs),
+    /// Photons/s of the pipeline and scalar engines, 1 vs all threads, side by side.
+    Bench(bench::BenchArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -37,6 +40,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Validate(a) => validate::validate(&a),
+        Command::Bench(a) => bench::bench(&a),
     };
     match res {
         Ok(()) => 0,

@@ -1,6 +1,7 @@
 //! `fluoray validate [--photons N] [--json] [CASE...]`: run the canonical validation cases
 //! (all, or those named by file stem), print the table, exit non-zero if any check fails.
 
+use super::run::Engine;
 use crate::error::Error;
 use crate::validate::{default_dir, run_suite, table};
 use clap::Args;
@@ -19,6 +20,9 @@ pub struct ValidateArgs {
     /// Transport worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Engine: the pipelined wavefront (default) or the scalar one-photon reference.
+    #[arg(long, value_enum, default_value_t = Engine::Pipeline)]
+    pub engine: Engine,
     /// Directory of the cases (default: configs/validation).
     #[arg(long)]
     pub dir: Option<PathBuf>,
@@ -34,7 +38,7 @@ pub fn validate(a: &ValidateArgs) -> Result<(), Error> {
         return Err(Error::input("--photons 0: trace at least one photon"));
     }
     let dir = a.dir.clone().unwrap_or_else(default_dir);
-    let s = run_suite(&dir, &a.cases, a.photons, threads)?;
+    let s = run_suite(&dir, &a.cases, a.photons, threads, a.engine)?;
     if a.json {
         println!(
             "{}",

@@ -16,7 +16,7 @@ pub mod table;
 
 pub use check::Check;
 
-use crate::cli::run::{load_scene, trace};
+use crate::cli::run::{load_scene, trace, Engine};
 use crate::config::{load_config, Estimator};
 use crate::error::Error;
 use serde::Serialize;
@@ -86,8 +86,13 @@ fn label(e: Estimator) -> &'static str {
 }
 
 /// Run one case: every expectation for every estimator it names, then the estimator
-/// comparison if asked. `photons` overrides the file's `run.photons`.
-pub fn run_case(path: &Path, photons: Option<u64>, threads: usize) -> Result<CaseResult, Error> {
+/// comparison if asked. `photons` overrides the file's `run.photons`; `engine` traces.
+pub fn run_case(
+    path: &Path,
+    photons: Option<u64>,
+    threads: usize,
+    engine: Engine,
+) -> Result<CaseResult, Error> {
     let start = Instant::now();
     let file = path.display().to_string();
     let loaded = load_config(path, &[])?;
@@ -127,7 +132,7 @@ pub fn run_case(path: &Path, photons: Option<u64>, threads: usize) -> Result<Cas
                     .map_err(|(f, m)| Error::input(format!("{file}: {f}: {m}")))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let result = trace(&scene, threads, false);
+        let result = trace(&scene, threads, engine, false);
         traced = scene.run.photons;
         for (name, x, q) in quantities {
             let m = measure::evaluate(&q, &result);
@@ -159,7 +164,7 @@ pub fn run_case(path: &Path, photons: Option<u64>, threads: usize) -> Result<Cas
         for e in [Estimator::Polychromatic, Estimator::Monochromatic] {
             if !runs.iter().any(|r| r.0 == e) {
                 let scene = scene_for(e)?;
-                let result = trace(&scene, threads, false);
+                let result = trace(&scene, threads, engine, false);
                 traced = scene.run.photons;
                 runs.push((e, scene, result));
             }
@@ -201,11 +206,12 @@ pub fn run_suite(
     names: &[String],
     photons: Option<u64>,
     threads: usize,
+    engine: Engine,
 ) -> Result<SuiteResult, Error> {
     let start = Instant::now();
     let cases = select_cases(dir, names)?
         .iter()
-        .map(|p| run_case(p, photons, threads))
+        .map(|p| run_case(p, photons, threads, engine))
         .collect::<Result<Vec<_>, _>>()?;
     let checks = cases.iter().map(|c| c.checks.len()).sum();
     let failed = cases
