@@ -171,9 +171,26 @@ pub fn compare(case: &str, a: &Arm, b: &Arm, max_abs_z: f64) -> Vec<Check> {
         fig(&sb, "escaped", 0),
         max_abs_z,
     ));
+    // figures that tally the same light (a face's spectrum and its map, `escaped` and an
+    // all-angle escape detector) are one quantity: count it once, or the chi-square
+    // double-counts it
+    let same = |t: &[f64; 4], u: &[f64; 4]| {
+        t.iter()
+            .zip(u)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()))
+    };
+    let mut seen: Vec<[[f64; 4]; 2]> = Vec::new();
+    let mut distinct = Vec::new();
+    for (f, n) in a.scene.figures.names.iter().enumerate() {
+        let t = [a.result.tally.figures.total(f), b.result.tally.figures.total(f)];
+        if !seen.iter().any(|s| same(&s[0], &t[0]) && same(&s[1], &t[1])) {
+            seen.push(t);
+            distinct.push(n);
+        }
+    }
     for (c, what) in ["power", "x", "y"].iter().enumerate() {
         let mut g = Group::new(format!("every figure's {what}"));
-        for n in &a.scene.figures.names {
+        for &n in &distinct {
             let w = fig(&sa, n, 0).zip(fig(&sb, n, 0));
             g.add(n.clone(), fig(&sa, n, c), fig(&sb, n, c), w);
         }
