@@ -182,8 +182,14 @@ pub fn compare(case: &str, a: &Arm, b: &Arm, max_abs_z: f64) -> Vec<Check> {
     let mut seen: Vec<[[f64; 4]; 2]> = Vec::new();
     let mut distinct = Vec::new();
     for (f, n) in a.scene.figures.names.iter().enumerate() {
-        let t = [a.result.tally.figures.total(f), b.result.tally.figures.total(f)];
-        if !seen.iter().any(|s| same(&s[0], &t[0]) && same(&s[1], &t[1])) {
+        let t = [
+            a.result.tally.figures.total(f),
+            b.result.tally.figures.total(f),
+        ];
+        if !seen
+            .iter()
+            .any(|s| same(&s[0], &t[0]) && same(&s[1], &t[1]))
+        {
             seen.push(t);
             distinct.push(n);
         }
