@@ -18,7 +18,7 @@ fn ledger_closes_on_the_led() {
     assert!(imb.abs() < 1e-9, "relative imbalance {imb}");
     // every fate is present in this scene
     for t in [LedgerTerm::Escaped, LedgerTerm::Absorbed, LedgerTerm::Heat] {
-        assert!(r.tally.ledger_sum[t as usize] > 0.0, "{t:?} is empty");
+        assert!(r.tally.ledger_value(t) > 0.0, "{t:?} is empty");
     }
 }
 
@@ -30,7 +30,7 @@ fn photon_number_is_conserved_with_qy_one_and_no_losses() {
         "surface.housing.reflectance=1.0",
     ]);
     let r = run(&scene, 2);
-    let l = |t: LedgerTerm| r.tally.ledger_sum[t as usize];
+    let l = |t: LedgerTerm| r.tally.ledger_value(t);
     assert!(l(LedgerTerm::Absorbed) < 1e-12 * l(LedgerTerm::Emitted));
     let emitted = l(LedgerTerm::EmittedPhotons);
     let escaped = r.tally.ledger(LedgerTerm::EscapedPhotons);
@@ -60,7 +60,6 @@ fn bare_die_shows_its_square_and_its_spectrum() {
     }
     // and lies over the die: the exitance above the die's centre is far above the rim's
     let (_, map) = scene.layout.detector("top_map").unwrap();
-    let nb = scene.grid.bins;
     let (mut centre, mut nc, mut rim, mut nr) = (0.0, 0, 0.0, 0);
     for iy in 0..64 {
         for ix in 0..64 {
@@ -69,7 +68,7 @@ fn bare_die_shows_its_square_and_its_spectrum() {
                 -1.25 + (iy as f64 + 0.5) * 2.5 / 64.0,
             );
             let b = map.first_block + iy * 64 + ix;
-            let p: f64 = r.tally.sum[b * nb..(b + 1) * nb].iter().sum();
+            let p: f64 = r.tally.block(b).iter().sum();
             if x.abs() < 0.3 && y.abs() < 0.3 {
                 centre += p;
                 nc += 1;
@@ -136,6 +135,45 @@ fn led_yield_keeps_qy_one_on_the_grid() {
                 (qy - 1.0).abs() < 2e-3,
                 "QY at {:.1} nm = {qy}",
                 scene.lambda_nm[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn digest_is_the_same_for_1_2_and_8_threads_in_both_engines() {
+    use fluoray::cli::run::{trace, Engine};
+    let scene = led(&["run.photons=5000", "run.batch_size=128"]);
+    for engine in [Engine::Pipeline, Engine::Scalar] {
+        let d: Vec<String> = [1, 2, 8]
+            .iter()
+            .map(|&t| fluoray::tally::tally_digest(&trace(&scene, t, engine, false).tally))
+            .collect();
+        assert!(d.iter().all(|x| *x == d[0]), "{engine:?}: {d:?}");
+    }
+}
+
+#[test]
+fn scalar_and_pipeline_engines_agree_within_errors() {
+    use fluoray::cli::run::{trace, Engine};
+    let scene = led(&["run.photons=30000"]);
+    let a = trace(&scene, 2, Engine::Pipeline, false);
+    let b = trace(&scene, 2, Engine::Scalar, false);
+    assert_ne!(
+        fluoray::tally::tally_digest(&a.tally),
+        fluoray::tally::tally_digest(&b.tally),
+        "different random orders"
+    );
+    for name in ["escaped", "top", "side", "central"] {
+        let f = scene.figures.index(name).unwrap();
+        for (c, what) in [(0, "power"), (1, "X"), (3, "Z")] {
+            let (va, sa) = a.tally.figures.derived(f, |v| Some(v[c])).unwrap();
+            let (vb, sb) = b.tally.figures.derived(f, |v| Some(v[c])).unwrap();
+            let z = (va - vb) / sa.hypot(sb);
+            // 12 comparisons: Sidak-style margin of 4 sigma
+            assert!(
+                z.abs() < 4.0,
+                "{name} {what}: {va} +- {sa} vs {vb} +- {sb}, z = {z}"
             );
         }
     }

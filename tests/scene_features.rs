@@ -58,10 +58,7 @@ hemisphere = \"down\"
         "all light escapes: {up} + {down}"
     );
     assert_eq!(figure_power(&scene, &r, "up.diffuse").0, 0.0);
-    assert_eq!(
-        r.tally.ledger_sum[fluoray::tally::LedgerTerm::Lost as usize],
-        0.0
-    );
+    assert_eq!(r.tally.ledger_value(fluoray::tally::LedgerTerm::Lost), 0.0);
 }
 
 #[test]
