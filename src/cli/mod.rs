@@ -5,6 +5,7 @@ pub mod merge;
 pub mod report;
 pub mod run;
 pub mod shard;
+pub mod validate;
 
 use clap::{Parser, Subcommand};
 
@@ -23,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Trace a scene and write summary.json, the map PNG and CSV spectra.
     Run(run::RunArgs),
+    /// Run the validation cases (configs/validation/) and print reference vs measured.
+    Validate(validate::ValidateArgs),
     /// Photons/s of the pipeline and scalar engines, 1 vs all threads, side by side.
     Bench(bench::BenchArgs),
     /// Merge shard tallies of one run into one tally file.
@@ -43,6 +46,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     };
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
+        Command::Validate(a) => validate::validate(&a),
         Command::Bench(a) => bench::bench(&a),
         Command::Merge(a) => merge::merge(&a),
         Command::Report(a) => report::report(&a),
