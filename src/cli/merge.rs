@@ -87,7 +87,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Error> {
     m.write(&a.output)?;
     let size = std::fs::metadata(&a.output).map(|x| x.len()).unwrap_or(0);
     eprintln!(
-        "merged {} tallies: {} of {} photons, {} bytes, in {:.3} s; digest {} -> {}",
+        "merged {} tallies: {} of {} photons, {} bytes, in {:.3} s; tally digest {} -> {}",
         a.inputs.len(),
         m.tally.photons,
         m.header.photons_total,

@@ -7,6 +7,7 @@ pub mod digest;
 pub mod figures;
 pub mod file;
 pub mod fixed;
+mod fuzz;
 pub mod layout;
 pub mod moments;
 
