@@ -166,7 +166,7 @@ fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
     let full = digest(&ok(run(&d.path().join("full"), photons, &args)));
 
     let out = d.path().join("cut");
-    let mut child = bin()
+    let child = bin()
         .arg("run")
         .arg(led())
         .args(["--photons", &photons.to_string(), "--out"])
