@@ -21,6 +21,8 @@ pub fn emit(
 ) {
     let nb = scene.grid.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
+    // photons per source this call (a handful of sources: a small vector, reused per call)
+    let mut per_source = vec![0u64; scene.sources.len()];
     for _ in 0..count {
         let rng: &mut BatchRng = &mut batch.rng;
         let u = rng.uniform();
@@ -53,14 +55,24 @@ pub fn emit(
         let row = batch.row_mut(i);
         if mono {
             row[bin] = 1.0;
+            emitted[bin] += weight_w;
+            ledger.emitted_photons += weight_w * scene.lambda_nm[bin] / super::HC_W_S_NM;
         } else {
             row.copy_from_slice(&src.spectrum);
-        }
-        for (e, s) in emitted.iter_mut().zip(row.iter()) {
-            *e += weight_w * s;
+            per_source[si] += 1;
         }
         ledger.emitted_w += weight_w;
-        ledger.emitted_photons += super::photon_rate(weight_w, row, &scene.lambda_nm);
+    }
+    // polychromatic packets all carry their source's spectrum: book them per source
+    for (src, &n) in scene.sources.iter().zip(per_source.iter()) {
+        if n == 0 {
+            continue;
+        }
+        let w = weight_w * n as f64;
+        for (e, s) in emitted.iter_mut().zip(&src.spectrum) {
+            *e += w * s;
+        }
+        ledger.emitted_photons += super::photon_rate(w, &src.spectrum, &scene.lambda_nm);
     }
 }
 
