@@ -42,8 +42,9 @@ die() { echo "run_array.sbatch: $*" >&2; exit 2; }
 [ -n "$OUT" ] || die "no OUT (argument 3 or \$OUT)"
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] || die "not an array task (submit with sbatch --array=0-N-1)"
 SHARDS=${SLURM_ARRAY_TASK_COUNT:?}
-[ "${SLURM_ARRAY_TASK_MIN:-0}" = 0 ] && [ "${SLURM_ARRAY_TASK_MAX:-$((SHARDS - 1))}" = $((SHARDS - 1)) ] ||
+if [ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-$((SHARDS - 1))}" != $((SHARDS - 1)) ]; then
     die "array ids must be 0..N-1 (got ${SLURM_ARRAY_TASK_MIN}..${SLURM_ARRAY_TASK_MAX} for $SHARDS tasks)"
+fi
 
 NAME=$(basename "$CONFIG" .toml)
 TALLY="$OUT/$NAME.shard-$SLURM_ARRAY_TASK_ID-of-$SHARDS.tally"

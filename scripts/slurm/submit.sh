@@ -13,7 +13,7 @@
 set -euo pipefail
 
 usage() { echo "usage: $0 CONFIG PHOTONS OUT [SHARDS]" >&2; exit 2; }
-[ $# -ge 3 ] && [ $# -le 4 ] || usage
+if [ $# -lt 3 ] || [ $# -gt 4 ]; then usage; fi
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 CONFIG=$(realpath "$1")
 PHOTONS=$2

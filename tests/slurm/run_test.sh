@@ -52,10 +52,10 @@ pid_alive() {
 }
 # stop_pid PID NAME: SIGTERM, wait up to 10 s, then SIGKILL
 stop_pid() {
-    local pid=$1 name=$2 i
+    local pid=$1 name=$2
     pid_alive "$pid" "$name" || return 0
     kill -TERM "$pid" 2>/dev/null || return 0
-    for i in $(seq 1 100); do
+    for _ in $(seq 1 100); do
         pid_alive "$pid" "$name" || { say "stopped $name (pid $pid)"; return 0; }
         sleep 0.1
     done
@@ -212,7 +212,7 @@ wait_pidfile /run/slurm/slurmctld.pid slurmctld || die "slurmctld wrote no pid f
 wait_pidfile /run/slurm/slurmd.pid slurmd || die "slurmd wrote no pid file (see /var/log/slurm/slurmd.log)"
 
 state=
-for i in $(seq 1 60); do
+for _ in $(seq 1 60); do
     state=$(sinfo -h -N -n localhost -o %t 2>/dev/null | head -n1 || true)
     [ "$state" = idle ] && break
     case $state in down* | drain* | drng*)
@@ -249,7 +249,9 @@ t=$(date +%s.%N)
     die "submit.sh failed: $(cat "$WORK/submit.out")"
 ARRAY_JOB=$(sed -n 's/^ARRAY_JOB=//p' "$WORK/submit.out")
 MERGE_JOB=$(sed -n 's/^MERGE_JOB=//p' "$WORK/submit.out")
-[ -n "$ARRAY_JOB" ] && [ -n "$MERGE_JOB" ] || die "submit.sh printed no job ids: $(cat "$WORK/submit.out")"
+if [ -z "$ARRAY_JOB" ] || [ -z "$MERGE_JOB" ]; then
+    die "submit.sh printed no job ids: $(cat "$WORK/submit.out")"
+fi
 JOBS=("$ARRAY_JOB" "$MERGE_JOB")
 pass "submitted array job $ARRAY_JOB ($SHARDS shards) and merge job $MERGE_JOB (afterok:$ARRAY_JOB)"
 
@@ -278,7 +280,7 @@ wait_job() {
             return 1
         }
         ok=$(grep -c 'JobState=COMPLETED .*ExitCode=0:0' <<<"$lines" || true)
-        bad=$(grep -oE 'JobState=(FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE|PREEMPTED)|JobState=COMPLETED .*ExitCode=[1-9][0-9]*:[0-9]+|Reason=DependencyNeverSatisfied' <<<"$lines" | sort | uniq -c || true)
+        bad=$(grep -oE 'JobState=(FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE|PREEMPTED)|JobState=COMPLETED .*ExitCode=[1-9][0-9]*:[0-9]+|Reason=DependencyNeverSatisfied' <<<"$lines" | sort | uniq -c | awk '{ printf "%s%s (%d)", s, $2, $1; s = ", " }' || true)
         if [ -n "$bad" ]; then
             echo "job $id: $bad"
             return 1
@@ -310,13 +312,22 @@ digest_of() { sed -n 's/^ *"tally_digest": *"\([^"]*\)".*/\1/p' "$1"; }
 is_complete() { grep -qE '^ *"complete": *true' "$1"; }
 
 n_shards=$(find "$OUT" -maxdepth 1 -name "$NAME.shard-*-of-$SHARDS.tally" | wc -l)
-[ "$n_shards" -eq "$SHARDS" ] && pass "$SHARDS shard tallies in $OUT" ||
+if [ "$n_shards" -eq "$SHARDS" ]; then
+    pass "$SHARDS shard tallies in $OUT"
+else
     fail "$n_shards shard tallies in $OUT, expected $SHARDS"
-[ -s "$OUT/$NAME.tally" ] && pass "merged tally $OUT/$NAME.tally exists ($(stat -c %s "$OUT/$NAME.tally") bytes)" ||
+fi
+if [ -s "$OUT/$NAME.tally" ]; then
+    pass "merged tally $OUT/$NAME.tally exists ($(stat -c %s "$OUT/$NAME.tally") bytes)"
+else
     fail "no merged tally $OUT/$NAME.tally"
+fi
 [ -s "$OUT/summary.json" ] || die "merge job wrote no $OUT/summary.json"
-is_complete "$OUT/summary.json" && pass "merged run is complete" ||
+if is_complete "$OUT/summary.json"; then
+    pass "merged run is complete"
+else
     fail "merged summary.json does not say \"complete\": true"
+fi
 MERGED=$(digest_of "$OUT/summary.json")
 MERGE_LOG_DIGEST=$(cat "$OUT"/logs/merge-*.out | sed -n 's/^merged .* digest \([^ ]*\) -> .*/\1/p')
 REPORT_LOG_DIGEST=$(cat "$OUT"/logs/merge-*.out | sed -n 's/^tally digest \([^;]*\);.*/\1/p')
@@ -339,7 +350,11 @@ fi
 # the outputs computed from the tally alone are the same files
 for f in "$WORK"/single/*.csv; do
     b=$(basename "$f")
-    cmp -s "$f" "$OUT/$b" && pass "$b identical" || fail "$b differs between merged and single run"
+    if cmp -s "$f" "$OUT/$b"; then
+        pass "$b identical in the merged and the single run"
+    else
+        fail "$b differs between the merged and the single run"
+    fi
 done
 
 say "timings: install ${INSTALL_S} s, daemons ${DAEMONS_S} s, array + merge ${ARRAY_MERGE_S} s"
