@@ -116,9 +116,11 @@ done
 if [ $need_install = 1 ]; then
     say "installing slurm-wlm and munge (apt-get)"
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -q </dev/null >/dev/null || die "apt-get update failed"
-    apt-get install -y -q -o DPkg::Lock::Timeout=120 slurm-wlm munge </dev/null >/dev/null ||
-        die "apt-get install slurm-wlm munge failed"
+    APTLOG=$(mktemp /tmp/fluoray-slurm-apt.XXXXXX)
+    apt-get update -q </dev/null >"$APTLOG" 2>&1 || { tail -n 20 "$APTLOG"; die "apt-get update failed"; }
+    apt-get install -y -q -o DPkg::Lock::Timeout=120 slurm-wlm munge </dev/null >>"$APTLOG" 2>&1 ||
+        { tail -n 20 "$APTLOG"; die "apt-get install slurm-wlm munge failed"; }
+    rm -f "$APTLOG"
     pass "installed slurm-wlm and munge in $(since "$t") s"
 else
     say "slurm-wlm and munge already installed"
