@@ -10,14 +10,34 @@
 //! - [`cmf`]: [`BinnedCmf`], colour-matching functions averaged over an arbitrary spectral grid.
 //! - [`srgb`]: XYZ to linear sRGB and the sRGB transfer function.
 //! - [`white`]: [`deviation_from_white`], eq. 7 of the paper.
+//! - [`spd`]: [`Spd1nm`], spectra on the 1 nm CIE grid (from tables or from binned power).
+//! - [`planck`]: Planck's law (c2 = 1.4388e-2 m K) and the Planckian locus.
+//! - [`golden`]: golden-section minimisation (CCT here, the white-point optimum in `design`).
+//! - [`cct`]: correlated colour temperature and Duv (CIE 15:2018 sec. 9.5).
+//! - [`tables_5nm`]: the 5 nm CIE tables (CIE 13.3 test colours, daylight basis, F series).
+//! - [`daylight`]: CIE daylight illuminants at any CCT.
+//! - [`cri`]: the CIE 13.3 colour rendering index Ra.
+//! - [`metrics`]: [`LightMetrics`]: lm, lm/W, xy, u'v', CCT, Duv, Ra, blue/converted.
 
+pub mod cct;
 pub mod cmf;
+pub mod cri;
+pub mod daylight;
+pub mod golden;
+pub mod metrics;
+pub mod planck;
+pub mod spd;
 pub mod srgb;
 pub mod tables;
+pub mod tables_5nm;
 pub mod white;
 pub mod xyz;
 
+pub use cct::{cct_duv, CctDuv};
 pub use cmf::{BinnedCmf, KM_LM_PER_W};
+pub use cri::{colour_rendering, ColourRendering};
+pub use metrics::{light_metrics, LightMetrics};
+pub use spd::Spd1nm;
 pub use srgb::{srgb8, srgb_encode, xyz_to_linear_srgb};
 pub use tables::{cmf_1nm, illuminant_a, illuminant_d65};
 pub use white::deviation_from_white;

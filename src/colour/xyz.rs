@@ -41,6 +41,15 @@ impl Xyz {
         }
     }
 
+    /// CIE 1960 UCS chromaticity `[u, v]` = `[4X, 6Y] / (X + 15Y + 3Z)`: the space in which
+    /// CCT, Duv (CIE 15:2018 sec. 9.5) and the CIE 13.3 adaptation are defined
+    /// (u = u', v = 2v'/3).
+    ///
+    /// Returns `None` when the denominator is not a positive finite number.
+    pub fn uv_1960(&self) -> Option<[f64; 2]> {
+        self.uv_prime().map(|[u, v]| [u, v * 2.0 / 3.0])
+    }
+
     /// Returns these values multiplied by `k` (e.g. to normalise to Y = 1).
     pub fn scaled(&self, k: f64) -> Xyz {
         Xyz {

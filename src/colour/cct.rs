@@ -1,0 +1,182 @@
+//! Correlated colour temperature (CCT) and Duv, the distance from the Planckian locus.
+//!
+//! CIE 15:2018 (sec. 9.5) defines the CCT as the temperature of the Planckian radiator whose
+//! chromaticity is nearest to the stimulus in the CIE 1960 UCS (u, v), and Duv as that
+//! distance, positive above the locus (towards green) and negative below (towards purple).
+//! Ohno (2014, LEUKOS 10:47) computes it with a cascade of tables and a parabolic fit; here
+//! the same definition is solved directly: the nearest point of a 1 % table of the locus
+//! (1000-100000 K) brackets the minimum, and golden-section search on ln T over the two
+//! neighbouring intervals, with the locus recomputed exactly from Planck's law and the 1 nm
+//! CIE 1931 functions at each step, converges to a relative 1e-12 in T, far below Ohno's
+//! 1 K target. Planckian stimuli therefore return their own temperature.
+
+use super::planck::planckian_uv;
+use std::sync::OnceLock;
+
+/// Lowest temperature searched, K.
+pub const CCT_MIN_K: f64 = 1000.0;
+/// Highest temperature searched, K.
+pub const CCT_MAX_K: f64 = 100_000.0;
+/// |Duv| beyond which CIE 15 considers a CCT meaningless.
+pub const DUV_LIMIT: f64 = 0.05;
+
+/// A correlated colour temperature and the signed distance from the locus.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct CctDuv {
+    /// Correlated colour temperature, K.
+    pub cct_k: f64,
+    /// Signed distance from the Planckian locus in CIE 1960 (u, v); positive above it.
+    pub duv: f64,
+}
+
+/// The locus tabulated at 1 % steps in T: (T, [u, v]).
+fn locus_table() -> &'static [(f64, [f64; 2])] {
+    static TABLE: OnceLock<Vec<(f64, [f64; 2])>> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = CCT_MIN_K;
+        let mut rows = Vec::new();
+        while t < CCT_MAX_K * 1.01 {
+            rows.push((t.min(CCT_MAX_K), planckian_uv(t.min(CCT_MAX_K))));
+            t *= 1.01;
+        }
+        rows
+    })
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+/// CCT and Duv of a CIE 1960 chromaticity `uv`. Returns `None` for a non-finite input or when
+/// the nearest locus point lies at the end of the searched range (1000 or 100000 K), where
+/// the stimulus is too far from any white for a CCT to mean anything (a saturated blue, say).
+/// A result with |Duv| > [`DUV_LIMIT`] is returned but is, by CIE 15, not a proper CCT.
+pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
+    if !(uv[0].is_finite() && uv[1].is_finite()) {
+        return None;
+    }
+    let table = locus_table();
+    let nearest = (0..table.len())
+        .min_by(|&a, &b| dist2(uv, table[a].1).total_cmp(&dist2(uv, table[b].1)))
+        .expect("non-empty table");
+    if nearest == 0 || nearest == table.len() - 1 {
+        return None;
+    }
+    let f = |ln_t: f64| dist2(uv, planckian_uv(ln_t.exp()));
+    let ln_t = super::golden::minimise(
+        f,
+        table[nearest - 1].0.ln(),
+        table[nearest + 1].0.ln(),
+        1e-12,
+    );
+    let t = ln_t.exp();
+    let p = planckian_uv(t);
+    // Sign from the side of the locus: the locus runs from high u (warm) to low u (cold)
+    // with v roughly level, so "above" is the side of larger v at the nearest point.
+    let d = dist2(uv, p).sqrt();
+    let duv = if uv[1] >= p[1] { d } else { -d };
+    Some(CctDuv { cct_k: t, duv })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colour::planck::planckian_spd;
+    use crate::colour::spd::Spd1nm;
+    use crate::colour::tables::{illuminant_a, illuminant_d65};
+    use crate::colour::Xyz;
+
+    fn of_xy(x: f64, y: f64) -> CctDuv {
+        let xyz = Xyz {
+            x: x / y,
+            y: 1.0,
+            z: (1.0 - x - y) / y,
+        };
+        cct_duv(xyz.uv_1960().unwrap()).unwrap()
+    }
+
+    #[test]
+    fn planckian_spectra_give_their_own_temperature() {
+        for t in [3000.0, 4000.0, 6500.0] {
+            let c = cct_duv(planckian_spd(t).xyz().uv_1960().unwrap()).unwrap();
+            println!("Planck {t} K: CCT {:.4} K, Duv {:.2e}", c.cct_k, c.duv);
+            assert!((c.cct_k - t).abs() < 1.0, "{t}: {c:?}");
+            assert!(c.duv.abs() < 1e-4, "{t}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn planckian_through_a_64_bin_grid() {
+        // The path the simulator takes: binned power, bin-averaged CMFs (380-780 nm, 64 bins).
+        let edges: Vec<f64> = (0..=64).map(|i| 380.0 + 6.25 * i as f64).collect();
+        let cmf = crate::colour::BinnedCmf::new(&edges);
+        for t in [3000.0, 4000.0, 6500.0] {
+            let p: Vec<f64> = edges
+                .windows(2)
+                .map(|e| {
+                    (0..100)
+                        .map(|k| {
+                            let w = e[0] + (k as f64 + 0.5) * (e[1] - e[0]) / 100.0;
+                            crate::colour::planck::planck_exitance_w_per_m2_nm(w, t)
+                                * (e[1] - e[0])
+                                / 100.0
+                        })
+                        .sum()
+                })
+                .collect();
+            let c = cct_duv(cmf.xyz(&p).uv_1960().unwrap()).unwrap();
+            println!("Planck {t} K, 64 bins: CCT {:.3} K, Duv {:.2e}", c.cct_k, c.duv);
+            assert!((c.cct_k - t).abs() < 5.0 && c.duv.abs() < 2e-4, "{t}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn illuminant_a_is_2856k() {
+        // Published CCT of A: 2856 K (2848 K with c2 = 1.435e-2, i.e. 2855.5 K with ITS-90).
+        let c = cct_duv(Spd1nm::from_table(illuminant_a()).xyz().uv_1960().unwrap()).unwrap();
+        println!("A: CCT {:.2} K, Duv {:.2e}", c.cct_k, c.duv);
+        assert!((c.cct_k - 2855.5).abs() < 1.0, "{c:?}");
+        assert!(c.duv.abs() < 1e-4, "{c:?}");
+    }
+
+    #[test]
+    fn d65_is_6504k_above_the_locus() {
+        // Published: D65 CCT 6504 K, Duv +0.0032.
+        let c = cct_duv(Spd1nm::from_table(illuminant_d65()).xyz().uv_1960().unwrap()).unwrap();
+        println!("D65: CCT {:.2} K, Duv {:.5}", c.cct_k, c.duv);
+        assert!((c.cct_k - 6504.0).abs() < 2.0, "{c:?}");
+        assert!((c.duv - 0.0032).abs() < 1e-4, "{c:?}");
+        // From the published chromaticity (0.31271, 0.32902): 6504 K.
+        let c = of_xy(0.31271, 0.32902);
+        assert!((c.cct_k - 6504.0).abs() < 2.0, "{c:?}");
+    }
+
+    #[test]
+    fn published_fluorescent_ccts() {
+        // CIE 15:2004 Table T.8.2: F2 (0.3721, 0.3751) 4230 K; F7 (0.3129, 0.3292) 6500 K;
+        // F11 (0.3805, 0.3769) 4000 K (published to 10 K).
+        for (x, y, t) in [
+            (0.3721, 0.3751, 4230.0),
+            (0.3129, 0.3292, 6500.0),
+            (0.3805, 0.3769, 4000.0),
+        ] {
+            let c = of_xy(x, y);
+            println!("({x}, {y}): CCT {:.1} K, Duv {:.5}", c.cct_k, c.duv);
+            assert!((c.cct_k - t).abs() < 15.0, "{x},{y}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn below_the_locus_is_negative_and_saturated_blue_has_none() {
+        let c = of_xy(0.30, 0.28);
+        assert!(c.duv < 0.0, "{c:?}");
+        let blue = Xyz {
+            x: 0.16,
+            y: 0.02,
+            z: 0.82,
+        };
+        let r = cct_duv(blue.uv_1960().unwrap());
+        assert!(r.is_none_or(|c| c.duv.abs() > DUV_LIMIT), "{r:?}");
+        assert_eq!(cct_duv([f64::NAN, 0.3]), None);
+    }
+}

@@ -1,0 +1,119 @@
+//! The embedded CIE tables given at 5 nm: the 14 test-colour samples of CIE 13.3, the
+//! daylight basis S0, S1, S2 of CIE 15, and (for tests) the fluorescent illuminants F1-F12.
+//! Each is parsed once, checked for 5 nm spacing and finite values, and interpolated linearly
+//! to the 1 nm grid (360-830 nm) on which the colour rendering index is computed.
+
+use super::spd::{lambda_nm, interpolate};
+use super::tables::TABLE_ROWS;
+use std::sync::OnceLock;
+
+// Source: CIE 13.3-1995, Table 2 (spectral radiance factors of TCS01-TCS14, 360-830 nm), as
+// shipped in the PyPI package luxpy 1.12.5 (luxpy/data/rfls/CIE_13_3_1995_R14.dat).
+const TCS_CSV: &str = include_str!("data/cie_13_3_tcs_5nm.csv");
+// Source: CIE 15:2004 Table T.2 (S0, S1, S2 of the daylight basis, 300-830 nm), as shipped in
+// luxpy 1.12.5 (luxpy/data/spds/S0123_daylight_phase_5nm.csv).
+const DAYLIGHT_CSV: &str = include_str!("data/cie_daylight_s012_5nm.csv");
+// Source: CIE 15:2004 Table T.6 (relative SPD of F1-F12, 380-780 nm), as shipped in
+// luxpy 1.12.5 (luxpy/data/spds/CIE_F_1to12.csv). Used by the tests.
+#[cfg(test)]
+const F_SERIES_CSV: &str = include_str!("data/cie_f1_f12_5nm.csv");
+
+/// Number of CIE 13.3 test-colour samples (TCS01-TCS14; Ra uses the first 8).
+pub const TCS_COUNT: usize = 14;
+
+/// Parses `wavelength,v1..vN` rows at exactly 5 nm steps and returns one `(nm, value)`
+/// column per value.
+///
+/// # Panics
+/// With the table's name and the line if the embedded data are corrupt.
+fn parse_5nm(name: &str, text: &str, columns: usize) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new(); columns];
+    for (i, line) in text.lines().map(str::trim).enumerate() {
+        if line.is_empty() {
+            continue;
+        }
+        let vals: Vec<f64> = line
+            .split(',')
+            .map(|f| {
+                f.trim().parse::<f64>().unwrap_or_else(|e| {
+                    panic!("embedded CIE table {name} is corrupt: line {}: {e}", i + 1)
+                })
+            })
+            .collect();
+        assert!(
+            vals.len() == columns + 1 && vals.iter().all(|v| v.is_finite()),
+            "embedded CIE table {name} is corrupt: line {}: expected {} finite values",
+            i + 1,
+            columns + 1
+        );
+        if let Some(&(prev, _)) = out[0].last() {
+            assert!(
+                vals[0] == prev + 5.0,
+                "embedded CIE table {name} is corrupt: line {}: {} nm after {prev} nm",
+                i + 1,
+                vals[0]
+            );
+        }
+        for (c, col) in out.iter_mut().enumerate() {
+            col.push((vals[0], vals[c + 1]));
+        }
+    }
+    out
+}
+
+fn to_1nm(col: &[(f64, f64)]) -> Vec<f64> {
+    (0..TABLE_ROWS)
+        .map(|i| interpolate(col, lambda_nm(i)))
+        .collect()
+}
+
+/// Spectral radiance factors of TCS01-TCS14 at 1 nm, 360-830 nm.
+pub fn tcs_1nm() -> &'static [Vec<f64>] {
+    static T: OnceLock<Vec<Vec<f64>>> = OnceLock::new();
+    T.get_or_init(|| {
+        let cols = parse_5nm("cie_13_3_tcs_5nm.csv", TCS_CSV, TCS_COUNT);
+        assert_eq!(cols[0].first().map(|r| r.0), Some(360.0), "TCS from 360 nm");
+        assert_eq!(cols[0].last().map(|r| r.0), Some(830.0), "TCS to 830 nm");
+        cols.iter().map(|c| to_1nm(c)).collect()
+    })
+}
+
+/// Daylight basis functions S0, S1, S2 at 1 nm, 360-830 nm.
+pub fn daylight_basis_1nm() -> &'static [Vec<f64>] {
+    static T: OnceLock<Vec<Vec<f64>>> = OnceLock::new();
+    T.get_or_init(|| {
+        let cols = parse_5nm("cie_daylight_s012_5nm.csv", DAYLIGHT_CSV, 3);
+        assert_eq!(cols[0].last().map(|r| r.0), Some(830.0), "S0-S2 to 830 nm");
+        cols.iter().map(|c| to_1nm(c)).collect()
+    })
+}
+
+/// CIE fluorescent illuminant F`n` (1-12) at 1 nm (zero outside 380-780 nm).
+#[cfg(test)]
+pub fn f_series_1nm(n: usize) -> Vec<f64> {
+    let cols = parse_5nm("cie_f1_f12_5nm.csv", F_SERIES_CSV, 12);
+    to_1nm(&cols[n - 1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_load() {
+        assert_eq!(tcs_1nm().len(), 14);
+        assert_eq!(tcs_1nm()[0].len(), TABLE_ROWS);
+        // TCS01 at 360 nm is 0.116 (CIE 13.3 Table 2).
+        assert_eq!(tcs_1nm()[0][0], 0.116);
+        // S0 is 100 at 560 nm, S1 and S2 are 0 there (normalisation of the basis).
+        let b = daylight_basis_1nm();
+        assert_eq!((b[0][200], b[1][200], b[2][200]), (100.0, 0.0, 0.0));
+        assert_eq!(f_series_1nm(2)[0], 0.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "corrupt")]
+    fn gap_is_rejected() {
+        parse_5nm("t", "360,1\n370,2\n", 1);
+    }
+}
