@@ -23,6 +23,7 @@
 pub mod cli;
 pub mod colour;
 pub mod config;
+pub mod design;
 pub mod error;
 pub mod fluorescence;
 pub mod geometry;

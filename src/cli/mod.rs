@@ -1,7 +1,9 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
 pub mod bench;
+pub mod optimise;
 pub mod run;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -22,6 +24,10 @@ pub enum Command {
     Run(run::RunArgs),
     /// Photons/s of the pipeline and scalar engines, 1 vs all threads, side by side.
     Bench(bench::BenchArgs),
+    /// Run a scene at each value of one scalar (same seed): sweep.csv, fig7.png, fig8.png.
+    Sweep(sweep::SweepArgs),
+    /// Find the value of one scalar that makes the central zone white (or a CCT, or xy).
+    Optimise(optimise::OptimiseArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -37,6 +43,8 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::bench(&a),
+        Command::Sweep(a) => sweep::sweep(&a),
+        Command::Optimise(a) => optimise::optimise(&a),
     };
     match res {
         Ok(()) => 0,

@@ -49,6 +49,8 @@ pub struct PhotonNumber {
 pub struct ColourSummary {
     pub central: Option<ZoneColour>,
     pub total: Option<FigureColour>,
+    /// lm, lm/W, CCT, Duv, Ra, blue/converted and packaging efficiency (report/lighting.rs).
+    pub lighting: Option<super::lighting::Lighting>,
 }
 
 /// Colour of a figure, each value with its jackknife standard error.
@@ -207,7 +209,11 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
             escaped_photons_per_s: t.ledger_sum[LedgerTerm::EscapedPhotons as usize],
             escaped_photons_per_s_std_error: se(t, LedgerTerm::EscapedPhotons as usize),
         },
-        colour: ColourSummary { central, total },
+        colour: ColourSummary {
+            central,
+            total,
+            lighting: Some(super::lighting::lighting(scene, t)),
+        },
         detectors,
         segments_per_photon: t.ledger_sum[LedgerTerm::Segments as usize] / n,
         interactions_per_photon: t.ledger_sum[LedgerTerm::Collisions as usize] / n,
