@@ -52,12 +52,19 @@ pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
     }
     let tolerance = a.tolerance.unwrap_or((vary.to - vary.from) / 500.0);
     if !(tolerance > 0.0) {
-        return Err(Error::input(format!("--tolerance {tolerance}: must be positive")));
+        return Err(Error::input(format!(
+            "--tolerance {tolerance}: must be positive"
+        )));
     }
     let base = base_overrides(&a.set, None, None);
     let first = match a.seed {
         Some(s) => s,
-        None => crate::config::load_config(&a.config, &base)?.config.run.seed,
+        None => {
+            crate::config::load_config(&a.config, &base)?
+                .config
+                .run
+                .seed
+        }
     };
     let settings = OptimiseSettings {
         photons: a.photons,
@@ -69,10 +76,12 @@ pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
     // The bar counts the photons of the scan, the golden steps and the refinement: an
     // estimate (about 30 base runs per seed), so the ETA is approximate.
     let bar = progress_bar(a.photons * 30 * a.seeds as u64, true);
-    let opt = search_optimum(&a.config, &base, &vary, target, &settings, threads, &bar)
-        .map_err(|e| match e {
-            Error::Input(m) => Error::input(format!("--vary {}: {m}", a.vary)),
-            other => other,
+    let opt =
+        search_optimum(&a.config, &base, &vary, target, &settings, threads, &bar).map_err(|e| {
+            match e {
+                Error::Input(m) => Error::input(format!("--vary {}: {m}", a.vary)),
+                other => other,
+            }
         })?;
     bar.finish_and_clear();
     let name = a

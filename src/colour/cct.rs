@@ -117,16 +117,21 @@ mod tests {
                     (0..100)
                         .map(|k| {
                             let w = e[0] + (k as f64 + 0.5) * (e[1] - e[0]) / 100.0;
-                            crate::colour::planck::planck_exitance_w_per_m2_nm(w, t)
-                                * (e[1] - e[0])
+                            crate::colour::planck::planck_exitance_w_per_m2_nm(w, t) * (e[1] - e[0])
                                 / 100.0
                         })
                         .sum()
                 })
                 .collect();
             let c = cct_duv(cmf.xyz(&p).uv_1960().unwrap()).unwrap();
-            println!("Planck {t} K, 64 bins: CCT {:.3} K, Duv {:.2e}", c.cct_k, c.duv);
-            assert!((c.cct_k - t).abs() < 5.0 && c.duv.abs() < 2e-4, "{t}: {c:?}");
+            println!(
+                "Planck {t} K, 64 bins: CCT {:.3} K, Duv {:.2e}",
+                c.cct_k, c.duv
+            );
+            assert!(
+                (c.cct_k - t).abs() < 5.0 && c.duv.abs() < 2e-4,
+                "{t}: {c:?}"
+            );
         }
     }
 
@@ -142,7 +147,13 @@ mod tests {
     #[test]
     fn d65_is_6504k_above_the_locus() {
         // Published: D65 CCT 6504 K, Duv +0.0032.
-        let c = cct_duv(Spd1nm::from_table(illuminant_d65()).xyz().uv_1960().unwrap()).unwrap();
+        let c = cct_duv(
+            Spd1nm::from_table(illuminant_d65())
+                .xyz()
+                .uv_1960()
+                .unwrap(),
+        )
+        .unwrap();
         println!("D65: CCT {:.2} K, Duv {:.5}", c.cct_k, c.duv);
         assert!((c.cct_k - 6504.0).abs() < 2.0, "{c:?}");
         assert!((c.duv - 0.0032).abs() < 1e-4, "{c:?}");

@@ -62,7 +62,10 @@ fn samples(spd: &Spd1nm) -> Option<Vec<[f64; 3]>> {
 
 /// The von Kries coefficients c, d of CIE 13.3 eq. (5).
 fn cd(u: f64, v: f64) -> (f64, f64) {
-    ((4.0 - u - 10.0 * v) / v, (1.708 * v + 0.404 - 1.481 * u) / v)
+    (
+        (4.0 - u - 10.0 * v) / v,
+        (1.708 * v + 0.404 - 1.481 * u) / v,
+    )
 }
 
 /// CIE 1964 U*V*W* of a sample (Y, u, v) against the white (u_w, v_w).
@@ -151,7 +154,10 @@ mod tests {
                 values: f_series_1nm(n),
             })
             .unwrap();
-            println!("F{n}: Ra {:.2} (published {want}), CCT {:.0} K", c.ra, c.cct_k);
+            println!(
+                "F{n}: Ra {:.2} (published {want}), CCT {:.0} K",
+                c.ra, c.cct_k
+            );
             assert!((c.ra - want).abs() <= 1.0, "F{n}: {c:?}");
         }
     }

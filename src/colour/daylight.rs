@@ -43,10 +43,16 @@ mod tests {
         // gives (0.31271, 0.32912) (CIE 15 quotes x_D = 0.3127, y_D = 0.3291); the SPD built
         // from S0-S2 gives the published D65 point (0.3127, 0.3290) to 2e-4.
         let [x, y] = daylight_xy(6504.0).unwrap();
-        assert!((x - 0.31271).abs() < 1e-5 && (y - 0.32912).abs() < 1e-5, "{x} {y}");
+        assert!(
+            (x - 0.31271).abs() < 1e-5 && (y - 0.32912).abs() < 1e-5,
+            "{x} {y}"
+        );
         let [x2, y2] = daylight_spd(6504.0).unwrap().xyz().chromaticity().unwrap();
         println!("daylight 6504 K SPD: xy = ({x2:.5}, {y2:.5})");
-        assert!((x2 - 0.3127).abs() < 2e-4 && (y2 - 0.3290).abs() < 2e-4, "{x2} {y2}");
+        assert!(
+            (x2 - 0.3127).abs() < 2e-4 && (y2 - 0.3290).abs() < 2e-4,
+            "{x2} {y2}"
+        );
         assert!(daylight_xy(3000.0).is_none());
     }
 }

@@ -66,6 +66,9 @@ mod tests {
         // Planckian locus, CIE 1931 2-degree: 6500 K at xy = (0.3135, 0.3237), i.e.
         // u = 4x / (-2x + 12y + 3) = 0.2004, v = 6y / (-2x + 12y + 3) = 0.3104.
         let [u, v] = planckian_uv(6500.0);
-        assert!((u - 0.2004).abs() < 2e-4 && (v - 0.3104).abs() < 2e-4, "{u} {v}");
+        assert!(
+            (u - 0.2004).abs() < 2e-4 && (v - 0.3104).abs() < 2e-4,
+            "{u} {v}"
+        );
     }
 }

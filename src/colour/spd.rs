@@ -117,6 +117,9 @@ mod tests {
     fn d65_xy_at_1nm() {
         let s = Spd1nm::from_table(illuminant_d65());
         let [x, y] = s.xyz().chromaticity().unwrap();
-        assert!((x - 0.3127).abs() < 1e-4 && (y - 0.3290).abs() < 1e-4, "{x} {y}");
+        assert!(
+            (x - 0.3127).abs() < 1e-4 && (y - 0.3290).abs() < 1e-4,
+            "{x} {y}"
+        );
     }
 }

@@ -3,7 +3,7 @@
 //! Each is parsed once, checked for 5 nm spacing and finite values, and interpolated linearly
 //! to the 1 nm grid (360-830 nm) on which the colour rendering index is computed.
 
-use super::spd::{lambda_nm, interpolate};
+use super::spd::{interpolate, lambda_nm};
 use super::tables::TABLE_ROWS;
 use std::sync::OnceLock;
 

@@ -79,9 +79,9 @@ pub struct Optimum {
 /// Two-sided 95 % Student-t quantile for `dof` degrees of freedom.
 pub fn t_quantile_975(dof: usize) -> f64 {
     const T: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
     ];
     match dof {
         0 => f64::NAN,
@@ -116,7 +116,10 @@ pub fn search(
     let best = (0..m)
         .min_by(|&a, &b| scan[a].1.total_cmp(&scan[b].1))
         .expect("scan points");
-    let (mut a, mut b) = (scan[best.saturating_sub(1)].0, scan[(best + 1).min(m - 1)].0);
+    let (mut a, mut b) = (
+        scan[best.saturating_sub(1)].0,
+        scan[(best + 1).min(m - 1)].0,
+    );
     let width0 = b - a;
     let refine = |width: f64| -> u64 {
         let level = ((width0 / width).ln() / 4f64.ln()).floor().max(0.0) as u32;
@@ -202,7 +205,12 @@ pub fn optimise(
     let n = searches.len() as f64;
     let mean = searches.iter().map(|s| s.value).sum::<f64>() / n;
     let std_dev = if searches.len() > 1 {
-        (searches.iter().map(|s| (s.value - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        (searches
+            .iter()
+            .map(|s| (s.value - mean).powi(2))
+            .sum::<f64>()
+            / (n - 1.0))
+            .sqrt()
     } else {
         f64::NAN
     };
@@ -254,7 +262,11 @@ mod tests {
         assert!(obj < 1e-8);
         assert_eq!(scan.len(), 9);
         assert_eq!(counts[0], 250, "scan at a quarter of the photons");
-        assert_eq!(*counts.last().unwrap(), 4000, "refined to max_refine x photons");
+        assert_eq!(
+            *counts.last().unwrap(),
+            4000,
+            "refined to max_refine x photons"
+        );
         assert_eq!(evals, counts.len());
         assert_eq!(traced, counts.iter().sum::<u64>());
     }

@@ -48,7 +48,11 @@ fn number(flag: &str, spec: &str, what: &str, s: &str) -> Result<f64, Error> {
     s.parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| Error::input(format!("{flag} {spec}: {what} '{s}' is not a finite number")))
+        .ok_or_else(|| {
+            Error::input(format!(
+                "{flag} {spec}: {what} '{s}' is not a finite number"
+            ))
+        })
 }
 
 impl SweepRange {
@@ -162,7 +166,13 @@ mod tests {
     fn parses_and_refuses_vary() {
         let r = VaryRange::parse("cap.phosphor.volume_fraction=0.02:0.3").unwrap();
         assert_eq!((r.from, r.to), (0.02, 0.3));
-        assert!(VaryRange::parse("k=0.3:0.1").unwrap_err().to_string().contains("below"));
-        assert!(VaryRange::parse("k=0:1:3").unwrap_err().to_string().contains("two numbers"));
+        assert!(VaryRange::parse("k=0.3:0.1")
+            .unwrap_err()
+            .to_string()
+            .contains("below"));
+        assert!(VaryRange::parse("k=0:1:3")
+            .unwrap_err()
+            .to_string()
+            .contains("two numbers"));
     }
 }

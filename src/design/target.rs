@@ -95,7 +95,10 @@ mod tests {
     fn parses_targets() {
         assert_eq!(Target::parse("white").unwrap(), Target::White);
         assert_eq!(Target::parse("cct=4000").unwrap(), Target::Cct(4000.0));
-        assert_eq!(Target::parse("xy=0.33,0.34").unwrap(), Target::Xy(0.33, 0.34));
+        assert_eq!(
+            Target::parse("xy=0.33,0.34").unwrap(),
+            Target::Xy(0.33, 0.34)
+        );
         for bad in ["blue", "cct=", "cct=50", "xy=0.3", "xy=0.7,0.5"] {
             assert_eq!(Target::parse(bad).unwrap_err().exit_code(), 2, "{bad}");
         }

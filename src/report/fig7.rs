@@ -17,7 +17,9 @@ const LABEL_H: u32 = 22;
 const TILE_PX: u32 = 192;
 
 fn max_channel(m: &MapImage) -> f64 {
-    m.px.iter().flat_map(|p| p.iter().copied()).fold(0.0, f64::max)
+    m.px.iter()
+        .flat_map(|p| p.iter().copied())
+        .fold(0.0, f64::max)
 }
 
 /// Write fig7.png for the maps of `values` (one per value, same grid).
@@ -45,8 +47,12 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
                 "The same on one common scale (brightest pixel of the sweep): the brightness loss"
                     .to_string()
             };
-            root.draw(&Text::new(text, (MARGIN as i32, y0 as i32 + 4), title.clone()))
-                .map_err(e)?;
+            root.draw(&Text::new(
+                text,
+                (MARGIN as i32, y0 as i32 + 4),
+                title.clone(),
+            ))
+            .map_err(e)?;
             for (i, (m, v)) in maps.iter().zip(values).enumerate() {
                 let x0 = MARGIN + i as u32 * (tile + MARGIN);
                 let ty = y0 + TITLE_H;
@@ -65,8 +71,13 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
                         let ix = (px as usize * m.nx) / tile as usize;
                         // +y up: the top screen row is the last map row.
                         let iy = m.ny - 1 - (py as usize * m.ny) / tile as usize;
-                        let lin = m.px[iy * m.nx + ix]
-                            .map(|c| if norm > 0.0 { (c / norm).max(0.0) } else { 0.0 });
+                        let lin = m.px[iy * m.nx + ix].map(|c| {
+                            if norm > 0.0 {
+                                (c / norm).max(0.0)
+                            } else {
+                                0.0
+                            }
+                        });
                         let [r, g, b] = srgb8(lin);
                         root.draw_pixel(((x0 + px) as i32, (iy0 + py) as i32), &RGBColor(r, g, b))
                             .map_err(e)?;

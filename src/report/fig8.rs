@@ -31,7 +31,8 @@ fn draw<DB: DrawingBackend>(
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
     let xs = range_of(points.iter().map(|p| p.value));
-    let x_range = xs.0.min(points[0].value)..points.iter().map(|p| p.value).fold(f64::MIN, f64::max);
+    let x_range =
+        xs.0.min(points[0].value)..points.iter().map(|p| p.value).fold(f64::MIN, f64::max);
     let (_, rgb_hi) = range_of(points.iter().flat_map(|p| p.rgb));
     let rgb_lo = points
         .iter()

@@ -13,8 +13,7 @@ static FONT: &[u8] = include_bytes!("data/DejaVuSans-subset.ttf");
 pub fn ensure_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        if plotters::style::register_font(FAMILY, plotters::style::FontStyle::Normal, FONT)
-            .is_err()
+        if plotters::style::register_font(FAMILY, plotters::style::FontStyle::Normal, FONT).is_err()
         {
             panic!("the bundled font report/data/DejaVuSans-subset.ttf is corrupt");
         }
