@@ -2,9 +2,11 @@
 
 pub mod bench;
 pub mod merge;
+pub mod optimise;
 pub mod report;
 pub mod run;
 pub mod shard;
+pub mod sweep;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +34,10 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Write summary.json, PNG and CSV from a tally file.
     Report(report::ReportArgs),
+    /// Run a scene at each value of one scalar (same seed): sweep.csv, fig7.png, fig8.png.
+    Sweep(sweep::SweepArgs),
+    /// Find the value of one scalar that makes the central zone white (or a CCT, or xy).
+    Optimise(optimise::OptimiseArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -50,6 +56,8 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Bench(a) => bench::bench(&a),
         Command::Merge(a) => merge::merge(&a),
         Command::Report(a) => report::report(&a),
+        Command::Sweep(a) => sweep::sweep(&a),
+        Command::Optimise(a) => optimise::optimise(&a),
     };
     match res {
         Ok(()) => 0,
