@@ -117,9 +117,18 @@ if [ $need_install = 1 ]; then
     say "installing slurm-wlm and munge (apt-get)"
     export DEBIAN_FRONTEND=noninteractive
     APTLOG=$(mktemp /tmp/fluoray-slurm-apt.XXXXXX)
-    apt-get update -q </dev/null >"$APTLOG" 2>&1 || { tail -n 20 "$APTLOG"; die "apt-get update failed"; }
-    apt-get install -y -q -o DPkg::Lock::Timeout=120 slurm-wlm munge </dev/null >>"$APTLOG" 2>&1 ||
-        { tail -n 20 "$APTLOG"; die "apt-get install slurm-wlm munge failed"; }
+    # registries can hiccup: three tries, a pause between them
+    installed=0
+    for try in 1 2 3; do
+        if apt-get update -q </dev/null >>"$APTLOG" 2>&1 &&
+            apt-get install -y -q -o DPkg::Lock::Timeout=120 slurm-wlm munge </dev/null >>"$APTLOG" 2>&1; then
+            installed=1
+            break
+        fi
+        say "apt-get try $try failed; retrying"
+        sleep $((try * 5))
+    done
+    [ $installed = 1 ] || { tail -n 20 "$APTLOG"; die "apt-get install slurm-wlm munge failed three times"; }
     rm -f "$APTLOG"
     pass "installed slurm-wlm and munge in $(since "$t") s"
 else
