@@ -266,21 +266,7 @@ fn se(t: &RunTally, i: usize) -> f64 {
 }
 
 fn term_of(i: usize) -> LedgerTerm {
-    [
-        LedgerTerm::Emitted,
-        LedgerTerm::Escaped,
-        LedgerTerm::Absorbed,
-        LedgerTerm::Heat,
-        LedgerTerm::RouletteKilled,
-        LedgerTerm::RouletteGained,
-        LedgerTerm::Lost,
-        LedgerTerm::ReweightGained,
-        LedgerTerm::ReweightLost,
-        LedgerTerm::EmittedPhotons,
-        LedgerTerm::EscapedPhotons,
-        LedgerTerm::Collisions,
-        LedgerTerm::Segments,
-    ][i]
+    LedgerTerm::ALL[i]
 }
 
 /// (emitted + gains - fates) / emitted: zero to rounding when the books close.

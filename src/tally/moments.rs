@@ -43,6 +43,25 @@ pub enum LedgerTerm {
     Segments,
 }
 
+impl LedgerTerm {
+    /// Every term, in storage order (`LEDGER_TERMS` names them).
+    pub const ALL: [LedgerTerm; 13] = [
+        LedgerTerm::Emitted,
+        LedgerTerm::Escaped,
+        LedgerTerm::Absorbed,
+        LedgerTerm::Heat,
+        LedgerTerm::RouletteKilled,
+        LedgerTerm::RouletteGained,
+        LedgerTerm::Lost,
+        LedgerTerm::ReweightGained,
+        LedgerTerm::ReweightLost,
+        LedgerTerm::EmittedPhotons,
+        LedgerTerm::EscapedPhotons,
+        LedgerTerm::Collisions,
+        LedgerTerm::Segments,
+    ];
+}
+
 fn ledger_values(l: &BatchLedger) -> [f64; 13] {
     [
         l.emitted_w,

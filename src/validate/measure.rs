@@ -10,21 +10,7 @@ use crate::systems::HC_W_S_NM;
 use crate::tally::{Estimate, LedgerTerm, LEDGER_TERMS};
 
 /// Ledger terms in storage order (`LEDGER_TERMS` names them).
-const TERMS: [LedgerTerm; 13] = [
-    LedgerTerm::Emitted,
-    LedgerTerm::Escaped,
-    LedgerTerm::Absorbed,
-    LedgerTerm::Heat,
-    LedgerTerm::RouletteKilled,
-    LedgerTerm::RouletteGained,
-    LedgerTerm::Lost,
-    LedgerTerm::ReweightGained,
-    LedgerTerm::ReweightLost,
-    LedgerTerm::EmittedPhotons,
-    LedgerTerm::EscapedPhotons,
-    LedgerTerm::Collisions,
-    LedgerTerm::Segments,
-];
+const TERMS: [LedgerTerm; 13] = LedgerTerm::ALL;
 
 /// What is tallied.
 #[derive(Clone, Debug, PartialEq)]
