@@ -26,11 +26,10 @@ pub fn trace_batch(
         transport(batch, scene, &mut exits.ledger);
         counters.transport.record(t, live);
 
+        let collided = count(batch, Fate::Collided);
         let t = Instant::now();
         interact(batch, scene, &mut exits.ledger, scratch);
-        counters
-            .particle_interaction
-            .record(t, count(batch, Fate::Collided));
+        counters.particle_interaction.record(t, collided);
 
         let t = Instant::now();
         let at_interface = count(batch, Fate::AtInterface);
