@@ -23,6 +23,7 @@ pub mod fluorescence;
 pub mod geometry;
 pub mod io;
 pub mod medium;
+pub mod mie;
 pub mod optics;
 pub mod photon;
 pub mod pipeline;
