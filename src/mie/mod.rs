@@ -23,7 +23,11 @@ pub mod grains;
 pub mod phase_table;
 pub mod sphere;
 
-pub use sphere::{sphere_optics, SphereOptics};
+pub use cache::grain_optics;
+pub use distribution::{volume_fraction_from_weight, SizeDistribution};
+pub use grains::{GrainOptics, GrainSpec};
+pub use phase_table::{PhaseTable, PhaseTableSet};
+pub use sphere::{sphere_optics, SphereOptics, SphereSolver};
 
 use std::fmt;
 

@@ -134,7 +134,7 @@ pub fn sphere_optics(x: f64, m: Complex64) -> Result<SphereOptics, MieError> {
 }
 
 /// Refuse unphysical inputs before the series sees them, in our terms.
-fn check(x: f64, m: Complex64) -> Result<(), MieError> {
+pub(crate) fn check(x: f64, m: Complex64) -> Result<(), MieError> {
     if !(x.is_finite() && x > 0.0) {
         return Err(MieError::new(format!(
             "size parameter x = 2 pi a n_host / lambda = {x}: must be positive and finite \
