@@ -8,10 +8,11 @@
 //! leaves out of the Mie phase function is the interpolation error, which the grid bounds:
 //!
 //! The grid ([`cos_grid`]) is built in angle. Mie's forward diffraction peak has a width of
-//! about 1/x radians, so the first steps are 0.1/x and grow by 10 % per step
-//! (h = 0.1/x + 0.1 theta) up to the ripple step pi/(4 x) (about four points per period of
-//! the interference ripples, whose period is about pi/x), clamped to [0.1, 1] degree, which
-//! it keeps to 180 degrees. For the LED's 15 um grains (x up to ~190) that is about 850 nodes.
+//! about 1/x radians, so the first steps are 0.1/x and grow by 5 % per step
+//! (h = 0.1/x + 0.05 theta) up to the ripple step pi/(8 x) (about eight points per period of
+//! the interference ripples, whose period is about pi/x), clamped to [0.05, 1] degree, which
+//! it keeps to 180 degrees. For the LED's 15 um grains (x up to ~190) that is about 1500
+//! nodes; the tables' mean cosine then matches Mie's g to a few 1e-4.
 
 use super::MieError;
 use std::f64::consts::PI;
@@ -20,12 +21,12 @@ use std::f64::consts::PI;
 /// the ripples of spheres up to size parameter `x_max` (see the module notes).
 pub fn cos_grid(x_max: f64) -> Vec<f64> {
     let x = x_max.max(1.0);
-    let h_max = (PI / (4.0 * x)).clamp(0.1f64.to_radians(), 1f64.to_radians());
+    let h_max = (PI / (8.0 * x)).clamp(0.05f64.to_radians(), 1f64.to_radians());
     let h0 = (0.1 / x).min(h_max);
     let mut theta = vec![0.0];
     let mut t = 0.0f64;
     loop {
-        let h = (h0 + 0.1 * t).min(h_max);
+        let h = (h0 + 0.05 * t).min(h_max);
         t += h;
         if t >= PI - 0.3 * h {
             break;
@@ -270,7 +271,7 @@ mod tests {
             }
         }
         let n = cos_grid(PI * 15.0e3 * 1.5 / 380.0).len();
-        assert!((500..1500).contains(&n), "LED grid: {n} nodes");
+        assert!((1000..2000).contains(&n), "LED grid: {n} nodes");
     }
 
     #[test]
@@ -294,6 +295,8 @@ mod tests {
             assert!(rel < 4e-3, "c = {c}: {rel:e}");
         }
         // at the nodes the interpolant equals the (renormalised) values
+        // (the excess mass of the interpolant of a convex peak, ~h^2 p''/12 per cell, is
+        // renormalised away)
         let scale = tab.pdf(cos[100]) / hg.pdf(cos[100]);
         assert!((scale - 1.0).abs() < 3e-4, "normalisation {scale}");
     }
@@ -317,7 +320,7 @@ mod tests {
         let (t, g, x) = led_table();
         let tab = t.table(0);
         println!("LED grain at 450 nm: x = {x:.2}, g = {g:.6}, table <cos> = {:.6}", tab.mean_cos());
-        assert!((tab.mean_cos() - g).abs() < 1e-3);
+        assert!((tab.mean_cos() - g).abs() < 5e-4);
         let total = 2.0 * PI * {
             let c = t.cos_grid();
             (0..c.len() - 1)
