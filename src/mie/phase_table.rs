@@ -316,7 +316,7 @@ mod tests {
     #[test]
     fn mie_table_sum_rule_and_first_moment() {
         // The tabulated interpolant integrates to 1 by construction; its mean cosine must
-        // reproduce Mie's g to the grid's interpolation error (1e-3 absolute is 0.1 %).
+        // reproduce Mie's g to the grid's interpolation error (5e-4 absolute).
         let (t, g, x) = led_table();
         let tab = t.table(0);
         println!("LED grain at 450 nm: x = {x:.2}, g = {g:.6}, table <cos> = {:.6}", tab.mean_cos());
