@@ -1,5 +1,6 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
+pub mod mie;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -19,6 +20,9 @@ pub struct Cli {
 pub enum Command {
     /// Trace a scene and write summary.json, the map PNG and CSV spectra.
     Run(run::RunArgs),
+    /// Mie optics of one sphere: x, m, Q_ext, Q_sca, Q_abs, Q_back, g (and the phase
+    /// function with --angles).
+    Mie(mie::MieArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -33,6 +37,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
     };
     let res = match cli.command {
         Command::Run(a) => run::run(&a),
+        Command::Mie(a) => mie::run(&a),
     };
     match res {
         Ok(()) => 0,

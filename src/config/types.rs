@@ -215,23 +215,75 @@ pub enum ShapeKind {
     Slab,
 }
 
+/// A grain suspension in the binder. Sizes: `diameter_um` (monodisperse, or the number
+/// median of a log-normal with `geometric_std`), or a powder's volume-weighted `d50_um` and
+/// `span` (log-normal). Loading: exactly one of `volume_fraction` and `weight_fraction` (the
+/// latter with `density_g_per_cm3` and `binder_density_g_per_cm3`). Grain absorption, which
+/// drives the phosphor's excitation: at most one of `absorption_per_mm` (the absorption
+/// coefficient alpha of the grain material) and `extinction_index` (its imaginary index k);
+/// they are the same physics, alpha = 4 pi k / lambda (lambda in vacuum).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesConfig {
-    pub diameter_um: f64,
+    /// Grain diameter, um: monodisperse, or the number-median diameter of a log-normal.
+    #[serde(default)]
+    pub diameter_um: Option<f64>,
+    /// Size distribution of the grains (default: log-normal if geometric_std, d50_um or
+    /// span is given, else monodisperse).
+    #[serde(default)]
+    pub size_distribution: Option<SizeDistributionKind>,
+    /// Geometric standard deviation sigma_g of a log-normal (with `diameter_um`).
+    #[serde(default)]
+    pub geometric_std: Option<f64>,
+    /// Volume-weighted median diameter d50 of a powder, um (log-normal, with `span`).
+    #[serde(default)]
+    pub d50_um: Option<f64>,
+    /// (d90 - d10) / d50 of a powder's volume distribution (with `d50_um`).
+    #[serde(default)]
+    pub span: Option<f64>,
+    /// Real refractive index of the grain material.
     pub refractive_index: f64,
     /// Absorption coefficient of the grain material, 1/mm (drives excitation).
-    #[serde(default = "zero_spectrum")]
-    pub absorption_per_mm: SpectrumConfig,
+    #[serde(default)]
+    pub absorption_per_mm: Option<SpectrumConfig>,
+    /// Imaginary refractive index k of the grain material (alpha = 4 pi k / lambda).
+    #[serde(default)]
+    pub extinction_index: Option<SpectrumConfig>,
     /// Volume fraction of grains in the binder, [0, 0.74].
-    pub volume_fraction: f64,
+    #[serde(default)]
+    pub volume_fraction: Option<f64>,
+    /// Weight fraction of grains in the mixture, [0, 1] (needs both densities).
+    #[serde(default)]
+    pub weight_fraction: Option<f64>,
+    /// Density of the grain material, g/cm^3 (YAG: 4.55).
+    #[serde(default)]
+    pub density_g_per_cm3: Option<f64>,
+    /// Density of the binder, g/cm^3 (silicone: about 1.1).
+    #[serde(default)]
+    pub binder_density_g_per_cm3: Option<f64>,
     /// How the grains' optics are obtained.
     #[serde(default)]
     pub optics: ParticleOptics,
-    /// Henyey-Greenstein asymmetry g of the grains.
-    pub g: f64,
+    /// Phase function: "table" (Mie tables per bin; the default with optics = "mie") or
+    /// "hg" (Henyey-Greenstein; the only choice with optics = "geometric").
+    #[serde(default)]
+    pub phase: Option<PhaseChoice>,
+    /// Henyey-Greenstein asymmetry g: required with geometric optics; with Mie optics and
+    /// phase = "hg" it overrides Mie's g.
+    #[serde(default)]
+    pub g: Option<f64>,
     #[serde(default)]
     pub fluorescence: Option<FluorescenceConfig>,
+}
+
+/// Grain size distributions.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SizeDistributionKind {
+    /// All grains of `diameter_um`.
+    Monodisperse,
+    /// Log-normal: `diameter_um` + `geometric_std`, or `d50_um` + `span`.
+    Lognormal,
 }
 
 /// Particle optics models.
@@ -240,9 +292,21 @@ pub struct ParticlesConfig {
 pub enum ParticleOptics {
     /// Large-sphere limit (x >> 1): Q_ext = 2 (extinction paradox), Q_abs from the chord
     /// distribution of a sphere with bulk absorption alpha: Q_abs = 1 - 2(1-(1+k)e^-k)/k^2,
-    /// k = 2 alpha a (Bohren and Huffman 1983, sec. 7.? anomalous absorption), Q_sca = Q_ext - Q_abs.
+    /// k = 2 alpha a (van de Hulst 1957, sec. 11.22), Q_sca = Q_ext - Q_abs.
     #[default]
     Geometric,
+    /// Lorenz-Mie theory per bin (src/mie), averaged over the size distribution.
+    Mie,
+}
+
+/// Phase-function models of the grains.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseChoice {
+    /// Tabulated Mie phase function per bin, sampled by inverse CDF.
+    Table,
+    /// Henyey-Greenstein (with Mie's g under Mie optics unless `g` is given).
+    Hg,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -4,9 +4,11 @@
 
 pub mod particles;
 pub mod phase_hg;
+pub mod phase_model;
 
 use crate::fluorescence::YieldMatrix;
 pub use phase_hg::HenyeyGreenstein;
+pub use phase_model::PhaseModel;
 
 /// A homogeneous medium on the scene's grid.
 #[derive(Clone, Debug)]
@@ -24,7 +26,8 @@ pub struct Medium {
     pub grey: bool,
     /// No extinction at all: photons fly straight to the next boundary.
     pub clear: bool,
-    pub phase: HenyeyGreenstein,
+    /// Scattering phase function: one Henyey-Greenstein lobe, or per-bin Mie tables.
+    pub phase: PhaseModel,
     pub fluorescence: Option<YieldMatrix>,
 }
 
@@ -39,7 +42,7 @@ impl Medium {
             binder_albedo: vec![0.0; bins],
             grey: true,
             clear: true,
-            phase: HenyeyGreenstein::new(0.0).expect("g = 0 is valid"),
+            phase: PhaseModel::isotropic(),
             fluorescence: None,
         }
     }
@@ -50,7 +53,7 @@ impl Medium {
         mu_s: &[f64],
         mu_a_phosphor: &[f64],
         mu_a_binder: &[f64],
-        phase: HenyeyGreenstein,
+        phase: PhaseModel,
         fluorescence: Option<YieldMatrix>,
     ) -> Self {
         let bins = mu_s.len();

@@ -9,7 +9,7 @@ use crate::config::*;
 use crate::error::Error;
 use crate::fluorescence::YieldMatrix;
 use crate::geometry::{Planar, Shape};
-use crate::medium::{particles, HenyeyGreenstein, Medium};
+use crate::medium::{Medium, PhaseModel};
 use crate::spectrum::SpectralGrid;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
@@ -32,9 +32,9 @@ pub fn build_scene(loaded: &LoadedConfig) -> Result<Scene, Error> {
     })
 }
 
-type Fail = (String, String);
+pub(super) type Fail = (String, String);
 
-fn fail<T>(field: impl Into<String>, msg: impl Into<String>) -> Result<T, Fail> {
+pub(super) fn fail<T>(field: impl Into<String>, msg: impl Into<String>) -> Result<T, Fail> {
     Err((field.into(), msg.into()))
 }
 
@@ -54,7 +54,7 @@ fn finite3(field: &str, v: [f64; 3]) -> Result<DVec3, Fail> {
     }
 }
 
-fn index(field: &str, n: f64) -> Result<f64, Fail> {
+pub(super) fn index(field: &str, n: f64) -> Result<f64, Fail> {
     if n.is_finite() && n >= 1.0 {
         Ok(n)
     } else {
@@ -62,7 +62,7 @@ fn index(field: &str, n: f64) -> Result<f64, Fail> {
     }
 }
 
-fn resolve(field: &str, s: &SpectrumConfig, dir: &Path) -> Result<SpectralFn, Fail> {
+pub(super) fn resolve(field: &str, s: &SpectrumConfig, dir: &Path) -> Result<SpectralFn, Fail> {
     SpectralFn::resolve(s, dir).map_err(|e| (field.to_string(), e))
 }
 
@@ -540,35 +540,12 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
             &vec![0.0; nb],
             &vec![0.0; nb],
             &mu_a_binder,
-            HenyeyGreenstein::new(0.0).expect("valid"),
+            PhaseModel::isotropic(),
             None,
         ));
     };
     let q = format!("{p}.phosphor");
-    let radius_mm = positive(&format!("{q}.diameter_um"), ph.diameter_um)? / 2000.0;
-    index(&format!("{q}.refractive_index"), ph.refractive_index)?;
-    let vf = ph.volume_fraction;
-    if !(vf.is_finite() && (0.0..=MAX_VOLUME_FRACTION).contains(&vf)) {
-        return fail(
-            format!("{q}.volume_fraction"),
-            format!(
-                "= {vf}: must be in [0, {MAX_VOLUME_FRACTION}] (the densest packing of spheres)"
-            ),
-        );
-    }
-    let phase = HenyeyGreenstein::new(ph.g).map_err(|e| (format!("{q}.g"), e))?;
-    let f = format!("{q}.absorption_per_mm");
-    let alpha = resolve(&f, &ph.absorption_per_mm, dir)?
-        .bin_average(grid)
-        .map_err(|e| (f, e))?;
-    let (mut mu_s, mut mu_a) = (vec![0.0; nb], vec![0.0; nb]);
-    for k in 0..nb {
-        let (s, a) = match ph.optics {
-            ParticleOptics::Geometric => particles::coefficients_per_mm(vf, radius_mm, alpha[k]),
-        };
-        mu_s[k] = s;
-        mu_a[k] = a;
-    }
+    let grains = super::grains::grain_coefficients(&q, ph, n, grid, dir)?;
     let fluorescence = match &ph.fluorescence {
         None => None,
         Some(fl) => {
@@ -609,10 +586,10 @@ fn body_medium(p: &str, b: &BodyConfig, grid: &SpectralGrid, dir: &Path) -> Resu
     };
     Ok(Medium::from_coefficients(
         n,
-        &mu_s,
-        &mu_a,
+        &grains.mu_s_per_mm,
+        &grains.mu_a_per_mm,
         &mu_a_binder,
-        phase,
+        grains.phase,
         fluorescence,
     ))
 }

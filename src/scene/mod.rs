@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod entities;
+pub mod grains;
 pub mod source;
 pub mod spectra;
 pub mod surface;

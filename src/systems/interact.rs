@@ -2,6 +2,8 @@
 //! fluoresces. Polychromatic: scatter with probability S / (S + F), weight times (S + F),
 //! the chosen spectrum renormalised; absorbed power that is not re-emitted (binder
 //! absorption, Stokes loss, QY < 1) goes to heat. Monochromatic: the analog game per bin.
+//! The scattering direction comes from the medium's phase model: per-bin Mie tables sample
+//! the mixture over the scattered spectrum and reweight its bins (medium/phase_model.rs).
 
 use super::roulette::roulette;
 use crate::config::Estimator;
@@ -102,8 +104,29 @@ pub fn interact(
                 false
             }
         };
-        batch.dir[i] = if scattered {
-            m.phase.sample_direction(batch.dir[i], &mut batch.rng)
+        batch.dir[i] = if scattered && mono {
+            let k = batch.bin[i] as usize;
+            m.phase
+                .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng)
+        } else if scattered {
+            // per-bin phase functions: direction from the mixture over the scattered
+            // spectrum, each bin reweighted (medium/phase_model.rs); the row's sum, 1 to
+            // rounding, goes into the weight and the ledger's reweighting terms
+            let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+            let (dir, f) = m.phase.sample_direction_for_spectrum(
+                batch.dir[i],
+                row,
+                scratch,
+                &mut batch.rng,
+            );
+            let w = batch.weight[i];
+            if f >= 1.0 {
+                ledger.reweight_gained_w += w * (f - 1.0);
+            } else {
+                ledger.reweight_lost_w += w * (1.0 - f);
+            }
+            batch.weight[i] = w * f;
+            dir
         } else {
             sample_isotropic(&mut batch.rng)
         };

@@ -1,0 +1,171 @@
+//! The phase function a medium scatters with (physics.md section 5): one Henyey-Greenstein
+//! lobe shared by every bin (grey: the direction does not touch the spectrum), or one
+//! tabulated Mie phase function per bin.
+//!
+//! With per-bin tables a polychromatic packet whose scattered spectrum is q (unit sum)
+//! samples its direction from the mixture sum_k q_k p_k(theta) (pick bin k with probability
+//! q_k, then theta from p_k) and reweights every bin by p_j(theta) / sum_k q_k p_k(theta):
+//! the estimator of each bin is then that of sampling its own p_j, unbiased, and the
+//! identity for a grey phase function. The reweighted row sums to 1 up to rounding; that sum
+//! is returned so the caller can fold it into the packet weight and book it in the ledger.
+
+use super::phase_hg::HenyeyGreenstein;
+use crate::geometry::frame::rotate_to;
+use crate::mie::PhaseTableSet;
+use crate::rng::BatchRng;
+use glam::DVec3;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+#[derive(Clone, Debug)]
+pub enum PhaseModel {
+    /// Henyey-Greenstein with one g for all bins.
+    Hg(HenyeyGreenstein),
+    /// Tabulated phase functions, one per bin (Mie).
+    Table(Arc<PhaseTableSet>),
+}
+
+impl PhaseModel {
+    /// Isotropic scattering.
+    pub fn isotropic() -> Self {
+        Self::Hg(HenyeyGreenstein::new(0.0).expect("g = 0 is valid"))
+    }
+
+    /// Mean cosine in bin `k`.
+    pub fn mean_cos(&self, k: usize) -> f64 {
+        match self {
+            Self::Hg(hg) => hg.g(),
+            Self::Table(t) => t.mean_cos(k),
+        }
+    }
+
+    /// A scattered direction for a photon of bin `k` (monochromatic estimator).
+    #[inline]
+    pub fn sample_direction_in_bin(&self, incoming: DVec3, k: usize, rng: &mut BatchRng) -> DVec3 {
+        match self {
+            Self::Hg(hg) => hg.sample_direction(incoming, rng),
+            Self::Table(t) => {
+                let c = t.sample_cos(k, rng.uniform());
+                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
+            }
+        }
+    }
+
+    /// A scattered direction for a packet with scattered spectrum `row` (unit sum), which is
+    /// reweighted by p_j / sum_k q_k p_k and renormalised; returns the direction and the sum
+    /// of the reweighted row before renormalisation (the factor for the packet weight: 1 to
+    /// rounding). `scratch` holds one value per bin.
+    #[inline]
+    pub fn sample_direction_for_spectrum(
+        &self,
+        incoming: DVec3,
+        row: &mut [f64],
+        scratch: &mut [f64],
+        rng: &mut BatchRng,
+    ) -> (DVec3, f64) {
+        match self {
+            Self::Hg(hg) => (hg.sample_direction(incoming, rng), 1.0),
+            Self::Table(t) => {
+                let total: f64 = row.iter().sum();
+                let target = rng.uniform() * total;
+                let mut acc = 0.0;
+                let mut k = row.iter().rposition(|&q| q > 0.0).unwrap_or(0);
+                for (j, q) in row.iter().enumerate() {
+                    acc += q;
+                    if target < acc {
+                        k = j;
+                        break;
+                    }
+                }
+                let (c, cell) = t.sample_located(k, rng.uniform());
+                let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
+                let mut mix = 0.0;
+                for (j, (p, q)) in scratch.iter_mut().zip(row.iter()).enumerate() {
+                    *p = t.pdf_located(j, cell);
+                    mix += q * *p;
+                }
+                if !(mix > 0.0) {
+                    return (dir, 1.0);
+                }
+                let mut sum = 0.0;
+                for (q, p) in row.iter_mut().zip(scratch.iter()) {
+                    *q *= p / mix;
+                    sum += *q;
+                }
+                if sum > 0.0 {
+                    for q in row.iter_mut() {
+                        *q /= sum;
+                    }
+                }
+                (dir, sum / total)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two bins with very different lobes (tabulated HG 0.9 and isotropic).
+    fn two_bins() -> PhaseModel {
+        let cos = crate::mie::phase_table::cos_grid(50.0);
+        let hg = HenyeyGreenstein::new(0.9).unwrap();
+        let a: Vec<f64> = cos.iter().map(|&c| hg.pdf(c)).collect();
+        let b = vec![1.0; cos.len()];
+        PhaseModel::Table(Arc::new(PhaseTableSet::from_values(cos, &[a, b]).unwrap()))
+    }
+
+    #[test]
+    fn mixture_reweighting_is_unbiased_per_bin() {
+        // E[w_j f(cos)] over the mixture equals E_j[f(cos)]: with f = cos, each bin's
+        // weighted mean cosine is its own table's mean cosine, for any q.
+        let m = two_bins();
+        let PhaseModel::Table(t) = &m else { panic!() };
+        let q = [0.3, 0.7];
+        let n = 400_000;
+        let mut rng = BatchRng::from_seed(11);
+        let inc = DVec3::Z;
+        let (mut s0, mut s1, mut ss0, mut ss1, mut weight_dev) = (0.0, 0.0, 0.0, 0.0, 0.0f64);
+        let mut scratch = [0.0; 2];
+        for _ in 0..n {
+            let mut row = q;
+            let (d, f) = m.sample_direction_for_spectrum(inc, &mut row, &mut scratch, &mut rng);
+            weight_dev = weight_dev.max((f - 1.0).abs());
+            // unnormalised per-bin factors: row_j * f / q_j
+            let (w0, w1) = (row[0] * f / q[0], row[1] * f / q[1]);
+            s0 += w0 * d.z;
+            s1 += w1 * d.z;
+            ss0 += (w0 * d.z).powi(2);
+            ss1 += (w1 * d.z).powi(2);
+        }
+        let nf = n as f64;
+        let (m0, m1) = (s0 / nf, s1 / nf);
+        let se0 = ((ss0 / nf - m0 * m0) / nf).sqrt();
+        let se1 = ((ss1 / nf - m1 * m1) / nf).sqrt();
+        println!("bin 0: {m0:.4} +- {se0:.4} vs {:.4}; bin 1: {m1:.4} +- {se1:.4} vs {:.4}", t.mean_cos(0), t.mean_cos(1));
+        assert!((m0 - t.mean_cos(0)).abs() < 4.0 * se0);
+        assert!((m1 - t.mean_cos(1)).abs() < 4.0 * se1);
+        assert!(weight_dev < 1e-12, "the reweighted row sums to 1: {weight_dev:e}");
+    }
+
+    #[test]
+    fn grey_tables_leave_the_spectrum_alone() {
+        let cos = crate::mie::phase_table::cos_grid(20.0);
+        let hg = HenyeyGreenstein::new(0.5).unwrap();
+        let a: Vec<f64> = cos.iter().map(|&c| hg.pdf(c)).collect();
+        let m = PhaseModel::Table(Arc::new(
+            PhaseTableSet::from_values(cos, &[a.clone(), a.clone(), a]).unwrap(),
+        ));
+        let mut rng = BatchRng::from_seed(3);
+        let mut scratch = [0.0; 3];
+        for _ in 0..1000 {
+            let mut row = [0.2, 0.5, 0.3];
+            let (_, f) = m.sample_direction_for_spectrum(DVec3::X, &mut row, &mut scratch, &mut rng);
+            assert!((f - 1.0).abs() < 1e-14);
+            for (r, q) in row.iter().zip([0.2, 0.5, 0.3]) {
+                assert!((r - q).abs() < 1e-14);
+            }
+        }
+    }
+}
