@@ -79,22 +79,21 @@ impl PhaseModel {
                 }
                 let (c, cell) = t.sample_located(k, rng.uniform());
                 let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
-                let mut mix = 0.0;
-                for (j, (p, q)) in scratch.iter_mut().zip(row.iter()).enumerate() {
-                    *p = t.pdf_located(j, cell);
-                    mix += q * *p;
-                }
+                t.pdf_all_located(cell, scratch);
+                let mix: f64 = scratch.iter().zip(row.iter()).map(|(p, q)| p * q).sum();
                 if !(mix > 0.0) {
                     return (dir, 1.0);
                 }
+                let inv_mix = 1.0 / mix;
                 let mut sum = 0.0;
                 for (q, p) in row.iter_mut().zip(scratch.iter()) {
-                    *q *= p / mix;
+                    *q *= p * inv_mix;
                     sum += *q;
                 }
                 if sum > 0.0 {
+                    let inv = 1.0 / sum;
                     for q in row.iter_mut() {
-                        *q /= sum;
+                        *q *= inv;
                     }
                 }
                 (dir, sum / total)

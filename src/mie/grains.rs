@@ -10,7 +10,7 @@
 //! mu_s = c <C_sca> / <V>, mu_a = c <C_abs> / <V>.
 
 use super::distribution::SizeDistribution;
-use super::phase_table::{cos_grid, PhaseTableSet};
+use super::phase_table::{cos_grid_for, PhaseTableSet};
 use super::sphere::check;
 use super::MieError;
 use num_complex::Complex64;
@@ -18,9 +18,10 @@ use scatrs::mie::{AngularTable, Mie, MieOptions, Normalization, PhaseBuffers};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Relative tolerance of the size integration of a log-normal (its effect on mu_s is far
-/// below the Monte Carlo noise of any run).
-pub const SIZE_RTOL: f64 = 1e-4;
+/// Relative tolerance of the size integration of a log-normal: 0.1 % in mu_s is below the
+/// Monte Carlo noise of the colour figures, and 1e-4 costs 16 times as much (18 s instead of
+/// 1.1 s for the LED's 64 bins with d50 = 15 um, span 0.8).
+pub const SIZE_RTOL: f64 = 1e-3;
 
 /// What the grain optics depend on: the cache key is made of exactly these.
 #[derive(Clone, Debug, PartialEq)]
@@ -126,10 +127,11 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
     }
     let d = spec.distribution;
     let cos = spec.phase_tables.then(|| {
-        let x_max = (0..bins)
-            .map(|k| spec.x(d.resolved_max_diameter_um(), k))
-            .fold(0.0, f64::max);
-        cos_grid(x_max)
+        let x_of = |d_um: f64| (0..bins).map(|k| spec.x(d_um, k)).fold(0.0, f64::max);
+        cos_grid_for(
+            x_of(d.resolved_max_diameter_um()),
+            x_of(d.median_diameter_um()),
+        )
     });
     let mut out = GrainOptics {
         spec: spec.clone(),
@@ -213,10 +215,7 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
                 .map(|l| l * 1e-6 / spec.n_host)
                 .collect();
             let m: Vec<Complex64> = (0..bins).map(|k| spec.m(k)).collect();
-            let mut opts = scatrs::ensemble::EnsembleOptions::new().with_rtol(SIZE_RTOL);
-            if let Some(c) = &cos {
-                opts = opts.with_mu(c.clone());
-            }
+            let opts = scatrs::ensemble::EnsembleOptions::new().with_rtol(SIZE_RTOL);
             let res = scatrs::ensemble::compute(&dist, &lambda_host, &m, &opts).map_err(|e| {
                 MieError::new(format!(
                     "size average over the log-normal (d_g = {median_diameter_um} um, \
@@ -234,9 +233,9 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
                 out.q_sca[k] = v.c_sca / area;
                 out.q_abs[k] = v.c_abs / area;
                 out.g[k] = v.g;
-                if let Some(p) = &v.phase {
-                    rows.push(p.f11.clone());
-                }
+            }
+            if let Some(c) = &cos {
+                rows = lognormal_phase_rows(spec, c)?;
             }
         }
     }
@@ -245,6 +244,71 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
     }
     out.build_s = start.elapsed().as_secs_f64();
     Ok(out)
+}
+
+/// Size nodes of the phase-function average of a log-normal (see [`lognormal_phase_rows`]).
+pub const PHASE_SIZE_NODES: usize = 48;
+
+/// The size-averaged phase function <C_sca p> / <C_sca> of a log-normal at the cosines `cos`,
+/// per bin, by a fixed trapezoid over ln d: PHASE_SIZE_NODES nodes across +-3.5 standard
+/// deviations of the area-weighted distribution (median d_g exp(2 ln^2 sigma_g)), each
+/// weighted by exp(-t^2/2) Q_sca. The adaptive ensemble (cross sections, g) would evaluate
+/// the phase function at every one of its hundreds of size nodes; the table needs far less,
+/// as the distribution washes out the ripples that need them (the table's mean cosine is
+/// checked against the ensemble's g in the tests). Bins run in parallel.
+fn lognormal_phase_rows(spec: &GrainSpec, cos: &[f64]) -> Result<Vec<Vec<f64>>, MieError> {
+    use rayon::prelude::*;
+    let d = spec.distribution;
+    let s = d.ln_sigma();
+    let centre = d.median_diameter_um() * (2.0 * s * s).exp();
+    let nodes: Vec<(f64, f64)> = (0..PHASE_SIZE_NODES)
+        .map(|i| {
+            let t = -3.5 + 7.0 * i as f64 / (PHASE_SIZE_NODES - 1) as f64;
+            (centre * (t * s).exp(), (-0.5 * t * t).exp())
+        })
+        .collect();
+    let d_max = nodes.last().expect("nodes").0;
+    let opts = MieOptions::new();
+    let bins = spec.lambda_nm.len();
+    let n_max = (0..bins)
+        .map(|k| scatrs::mie::n_terms(spec.x(d_max, k), spec.m(k), &opts))
+        .try_fold(0usize, |a, n| n.map(|n| a.max(n)))
+        .map_err(|e| MieError::from_series(e, spec.x(d_max, 0), spec.m(0)))?;
+    let table =
+        AngularTable::new(cos, n_max).map_err(|e| MieError::new(format!("angle table: {e}")))?;
+    (0..bins)
+        .into_par_iter()
+        .map(|k| {
+            let mut mie = Mie::<f64>::new();
+            let n = cos.len();
+            let mut acc = vec![0.0; n];
+            let (mut f11, mut f12, mut f33, mut f34) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for &(d_um, w) in &nodes {
+                let (x, m) = (spec.x(d_um, k), spec.m(k));
+                check(x, m)?;
+                let sol = mie
+                    .compute(x, m, &opts)
+                    .map_err(|e| MieError::from_series(e, x, m))?;
+                // unnormalised: the phase matrix times Q_sca, the quantity that sums
+                sol.phase_matrix_from_table(
+                    &table,
+                    Normalization::Unnormalized,
+                    PhaseBuffers {
+                        f11: &mut f11,
+                        f12: &mut f12,
+                        f33: &mut f33,
+                        f34: &mut f34,
+                    },
+                )
+                .map_err(|e| MieError::from_series(e, x, m))?;
+                for (a, f) in acc.iter_mut().zip(&f11) {
+                    *a += w * f;
+                }
+            }
+            Ok(acc)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -301,8 +365,9 @@ mod tests {
         // <C_sca>, <C_abs> per grain volume and g of a log-normal, by scatrs' adaptive
         // integration, against a trapezoid over ln d (+-8 sigma, 4001 single-sphere
         // evaluations: the Gaussian weight is smooth, so the trapezoid converges
-        // geometrically and resolves the ripple of Q in x at x ~ 35). Tolerance 1e-3: the
-        // ensemble's rtol is 1e-4, and narrow resonances below the trapezoid's step remain.
+        // geometrically and resolves the ripple of Q in x at x ~ 35). Tolerance 2e-3: the
+        // ensemble's rtol is 1e-3 (SIZE_RTOL), with narrow resonances below the trapezoid's
+        // step on top.
         let d = SizeDistribution::lognormal(3.0, 1.1).unwrap();
         let spec = led_spec(3, d, true);
         let ens = build(&spec).unwrap();
@@ -328,11 +393,15 @@ mod tests {
                 "bin {k}: mu_s/c {:.6} vs {mu_s:.6}, mu_a/c {:.6} vs {mu_a:.6}, g {:.6} vs {g:.6}",
                 es[k], ea[k], ens.g[k]
             );
-            assert!((es[k] / mu_s - 1.0).abs() < 1e-3);
-            assert!((ea[k] / mu_a - 1.0).abs() < 1e-3);
-            assert!((ens.g[k] - g).abs() < 1e-3);
+            assert!((es[k] / mu_s - 1.0).abs() < 2e-3);
+            // absorption to 2e-3 of the extinction: the integration's tolerance is relative to
+            // the cross sections it refines, and mu_a is 1e-9 of mu_s in the yellow
+            assert!((ea[k] - mu_a).abs() < 2e-3 * (mu_s + mu_a));
+            assert!((ens.g[k] - g).abs() < 2e-3);
             let t = ens.phase.as_ref().unwrap().table(k);
-            assert!((t.mean_cos() - g).abs() < 2e-3, "table <cos> {} vs g {g}", t.mean_cos());
+            // the table's fixed 48-node size average against the adaptive g: the sharp
+            // resonances of clear spheres at x ~ 35 alias on 48 nodes, a few 1e-3 in <cos>
+            assert!((t.mean_cos() - g).abs() < 5e-3, "table <cos> {} vs g {g}", t.mean_cos());
             let rel_v = v / w_sum / d.mean_volume_mm3() - 1.0;
             assert!(rel_v.abs() < 1e-9, "mean volume: {rel_v:e}");
         }

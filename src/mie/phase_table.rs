@@ -20,8 +20,15 @@ use std::f64::consts::PI;
 /// Cosines of the scattering angle, ascending from -1 to 1, resolving the forward peak and
 /// the ripples of spheres up to size parameter `x_max` (see the module notes).
 pub fn cos_grid(x_max: f64) -> Vec<f64> {
-    let x = x_max.max(1.0);
-    let h_max = (PI / (8.0 * x)).clamp(0.05f64.to_radians(), 1f64.to_radians());
+    cos_grid_for(x_max, x_max)
+}
+
+/// As [`cos_grid`], with the forward peak resolved for size parameters up to `x_peak` and
+/// the ripple step set by `x_ripple` (a size distribution washes out the ripples of its
+/// largest grains: the median's step is enough there).
+pub fn cos_grid_for(x_peak: f64, x_ripple: f64) -> Vec<f64> {
+    let x = x_peak.max(1.0);
+    let h_max = (PI / (8.0 * x_ripple.clamp(1.0, x))).clamp(0.05f64.to_radians(), 1f64.to_radians());
     let h0 = (0.1 / x).min(h_max);
     let mut theta = vec![0.0];
     let mut t = 0.0f64;
@@ -45,7 +52,8 @@ pub fn cos_grid(x_max: f64) -> Vec<f64> {
 pub struct PhaseTableSet {
     cos: Vec<f64>,
     bins: usize,
-    /// p_k at the nodes, per steradian, bin-major (`k * n + j`).
+    /// p_k at the nodes, per steradian, node-major (`j * bins + k`): the mixture reweighting
+    /// reads every bin at one node, which then lies in a few cache lines.
     pdf: Vec<f64>,
     /// CDF of cos theta at the nodes (0 at -1, 1 at +1), bin-major.
     cdf: Vec<f64>,
@@ -66,7 +74,7 @@ impl PhaseTableSet {
         }
         let bins = rows.len();
         let (mut pdf, mut cdf, mut mean_cos) = (
-            Vec::with_capacity(bins * n),
+            vec![0.0; bins * n],
             Vec::with_capacity(bins * n),
             Vec::with_capacity(bins),
         );
@@ -91,7 +99,9 @@ impl PhaseTableSet {
                 )));
             }
             let scale = 1.0 / (2.0 * PI * total);
-            pdf.extend(row.iter().map(|v| v * scale));
+            for (j, v) in row.iter().enumerate() {
+                pdf[j * bins + k] = v * scale;
+            }
             cdf.extend(acc.iter().map(|a| a / total));
             let last = cdf.len() - 1;
             cdf[last] = 1.0;
@@ -139,8 +149,18 @@ impl PhaseTableSet {
     /// Density of bin `k` at a located cosine.
     #[inline]
     pub fn pdf_located(&self, k: usize, (j, t): (usize, f64)) -> f64 {
-        let row = &self.pdf[k * self.cos.len()..];
-        row[j] + t * (row[j + 1] - row[j])
+        let (p0, p1) = (self.pdf[j * self.bins + k], self.pdf[(j + 1) * self.bins + k]);
+        p0 + t * (p1 - p0)
+    }
+
+    /// Densities of every bin at a located cosine, into `out` (one value per bin).
+    #[inline]
+    pub fn pdf_all_located(&self, (j, t): (usize, f64), out: &mut [f64]) {
+        let b = self.bins;
+        let (row0, row1) = (&self.pdf[j * b..(j + 1) * b], &self.pdf[(j + 1) * b..(j + 2) * b]);
+        for ((o, p0), p1) in out.iter_mut().zip(row0).zip(row1) {
+            *o = p0 + t * (p1 - p0);
+        }
     }
 
     /// Density per steradian of bin `k` at cosine `c`.
@@ -154,9 +174,9 @@ impl PhaseTableSet {
         let n = self.cos.len();
         let (j, t) = self.locate(c);
         let h = self.cos[j + 1] - self.cos[j];
-        let p = &self.pdf[k * n..(k + 1) * n];
+        let (p0, p1) = (self.pdf[j * self.bins + k], self.pdf[(j + 1) * self.bins + k]);
         let f = &self.cdf[k * n..(k + 1) * n];
-        (f[j] + 2.0 * PI * h * t * (p[j] + 0.5 * t * (p[j + 1] - p[j]))).clamp(0.0, 1.0)
+        (f[j] + 2.0 * PI * h * t * (p0 + 0.5 * t * (p1 - p0))).clamp(0.0, 1.0)
     }
 
     /// A scattering cosine of bin `k` for a uniform `u` in [0, 1), with its cell: the exact
@@ -165,13 +185,13 @@ impl PhaseTableSet {
     pub fn sample_located(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
         let f = &self.cdf[k * n..(k + 1) * n];
-        let p = &self.pdf[k * n..(k + 1) * n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen)
         let j = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
         let h = self.cos[j + 1] - self.cos[j];
         // 2 pi h (p0 t + d t^2 / 2) = u - f[j], solved without cancellation
         let rho = (u - f[j]).max(0.0) / (2.0 * PI * h);
-        let (p0, d) = (p[j], p[j + 1] - p[j]);
+        let p0 = self.pdf[j * self.bins + k];
+        let d = self.pdf[(j + 1) * self.bins + k] - p0;
         let disc = (p0 * p0 + 2.0 * d * rho).max(0.0);
         let den = p0 + disc.sqrt();
         let t = if den > 0.0 {
