@@ -93,7 +93,13 @@ pub fn mie_report(a: &MieArgs) -> Result<(MieReport, Complex64), Error> {
     };
     let cos: Vec<f64> = theta
         .iter()
-        .map(|t| if *t == 90.0 { 0.0 } else { t.to_radians().cos() })
+        .map(|t| {
+            if *t == 90.0 {
+                0.0
+            } else {
+                t.to_radians().cos()
+            }
+        })
         .collect();
     let (o, s1, s2) = solver
         .amplitudes(x, m, &cos)

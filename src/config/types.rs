@@ -265,11 +265,12 @@ pub struct ParticlesConfig {
     #[serde(default)]
     pub optics: ParticleOptics,
     /// Phase function: "table" (Mie tables per bin; the default with optics = "mie") or
-    /// "hg" (Henyey-Greenstein; the only choice with optics = "geometric").
+    /// "hg" (Henyey-Greenstein; the only choice with optics = "geometric"; under Mie optics
+    /// with Mie's g in each bin, or with the one `g` given).
     #[serde(default)]
     pub phase: Option<PhaseChoice>,
     /// Henyey-Greenstein asymmetry g: required with geometric optics; with Mie optics and
-    /// phase = "hg" it overrides Mie's g.
+    /// phase = "hg" it replaces Mie's per-bin g by this one value.
     #[serde(default)]
     pub g: Option<f64>,
     #[serde(default)]
@@ -305,7 +306,7 @@ pub enum ParticleOptics {
 pub enum PhaseChoice {
     /// Tabulated Mie phase function per bin, sampled by inverse CDF.
     Table,
-    /// Henyey-Greenstein (with Mie's g under Mie optics unless `g` is given).
+    /// Henyey-Greenstein (with Mie's per-bin g under Mie optics unless `g` is given).
     Hg,
 }
 

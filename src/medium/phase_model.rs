@@ -21,6 +21,9 @@ use std::sync::Arc;
 pub enum PhaseModel {
     /// Henyey-Greenstein with one g for all bins.
     Hg(HenyeyGreenstein),
+    /// Henyey-Greenstein with one g per bin (Mie's g_k): sampled like the tables, as a
+    /// mixture with per-bin reweighting, but evaluated in closed form.
+    HgPerBin(Arc<Vec<HenyeyGreenstein>>),
     /// Tabulated phase functions, one per bin (Mie).
     Table(Arc<PhaseTableSet>),
 }
@@ -35,6 +38,7 @@ impl PhaseModel {
     pub fn mean_cos(&self, k: usize) -> f64 {
         match self {
             Self::Hg(hg) => hg.g(),
+            Self::HgPerBin(h) => h[k].g(),
             Self::Table(t) => t.mean_cos(k),
         }
     }
@@ -44,6 +48,7 @@ impl PhaseModel {
     pub fn sample_direction_in_bin(&self, incoming: DVec3, k: usize, rng: &mut BatchRng) -> DVec3 {
         match self {
             Self::Hg(hg) => hg.sample_direction(incoming, rng),
+            Self::HgPerBin(h) => h[k].sample_direction(incoming, rng),
             Self::Table(t) => {
                 let c = t.sample_cos(k, rng.uniform());
                 rotate_to(incoming, c, 2.0 * PI * rng.uniform())
@@ -65,41 +70,63 @@ impl PhaseModel {
     ) -> (DVec3, f64) {
         match self {
             Self::Hg(hg) => (hg.sample_direction(incoming, rng), 1.0),
-            Self::Table(t) => {
-                let total: f64 = row.iter().sum();
-                let target = rng.uniform() * total;
-                let mut acc = 0.0;
-                let mut k = row.iter().rposition(|&q| q > 0.0).unwrap_or(0);
-                for (j, q) in row.iter().enumerate() {
-                    acc += q;
-                    if target < acc {
-                        k = j;
-                        break;
-                    }
+            Self::HgPerBin(h) => {
+                let k = pick_bin(row, rng.uniform());
+                let c = h[k].sample_cos(rng.uniform());
+                let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
+                for (p, hg) in scratch.iter_mut().zip(h.iter()) {
+                    *p = hg.pdf(c);
                 }
+                (dir, reweight(row, scratch))
+            }
+            Self::Table(t) => {
+                let k = pick_bin(row, rng.uniform());
                 let (c, cell) = t.sample_located(k, rng.uniform());
                 let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
                 t.pdf_all_located(cell, scratch);
-                let mix: f64 = scratch.iter().zip(row.iter()).map(|(p, q)| p * q).sum();
-                if !(mix > 0.0) {
-                    return (dir, 1.0);
-                }
-                let inv_mix = 1.0 / mix;
-                let mut sum = 0.0;
-                for (q, p) in row.iter_mut().zip(scratch.iter()) {
-                    *q *= p * inv_mix;
-                    sum += *q;
-                }
-                if sum > 0.0 {
-                    let inv = 1.0 / sum;
-                    for q in row.iter_mut() {
-                        *q *= inv;
-                    }
-                }
-                (dir, sum / total)
+                (dir, reweight(row, scratch))
             }
         }
     }
+}
+
+/// The bin k with sum_{j<k} q_j <= u sum q < sum_{j<=k} q_j (the last non-zero bin if
+/// rounding leaves u at the top).
+#[inline]
+fn pick_bin(row: &[f64], u: f64) -> usize {
+    let target = u * row.iter().sum::<f64>();
+    let mut acc = 0.0;
+    for (j, q) in row.iter().enumerate() {
+        acc += q;
+        if target < acc {
+            return j;
+        }
+    }
+    row.iter().rposition(|&q| q > 0.0).unwrap_or(0)
+}
+
+/// q_j <- q_j p_j / sum_k q_k p_k, renormalised; returns the sum before renormalising
+/// (relative to the sum of q, which is 1 for a normalised row).
+#[inline]
+fn reweight(row: &mut [f64], pdf: &[f64]) -> f64 {
+    let total: f64 = row.iter().sum();
+    let mix: f64 = pdf.iter().zip(row.iter()).map(|(p, q)| p * q).sum();
+    if mix.is_nan() || mix <= 0.0 || total.is_nan() || total <= 0.0 {
+        return 1.0;
+    }
+    let inv_mix = 1.0 / mix;
+    let mut sum = 0.0;
+    for (q, p) in row.iter_mut().zip(pdf) {
+        *q *= p * inv_mix;
+        sum += *q;
+    }
+    if sum > 0.0 {
+        let inv = 1.0 / sum;
+        for q in row.iter_mut() {
+            *q *= inv;
+        }
+    }
+    sum / total
 }
 
 #[cfg(test)]
@@ -142,10 +169,48 @@ mod tests {
         let (m0, m1) = (s0 / nf, s1 / nf);
         let se0 = ((ss0 / nf - m0 * m0) / nf).sqrt();
         let se1 = ((ss1 / nf - m1 * m1) / nf).sqrt();
-        println!("bin 0: {m0:.4} +- {se0:.4} vs {:.4}; bin 1: {m1:.4} +- {se1:.4} vs {:.4}", t.mean_cos(0), t.mean_cos(1));
+        println!(
+            "bin 0: {m0:.4} +- {se0:.4} vs {:.4}; bin 1: {m1:.4} +- {se1:.4} vs {:.4}",
+            t.mean_cos(0),
+            t.mean_cos(1)
+        );
         assert!((m0 - t.mean_cos(0)).abs() < 4.0 * se0);
         assert!((m1 - t.mean_cos(1)).abs() < 4.0 * se1);
-        assert!(weight_dev < 1e-12, "the reweighted row sums to 1: {weight_dev:e}");
+        assert!(
+            weight_dev < 1e-12,
+            "the reweighted row sums to 1: {weight_dev:e}"
+        );
+    }
+
+    #[test]
+    fn per_bin_hg_reweighting_is_unbiased() {
+        let m = PhaseModel::HgPerBin(Arc::new(vec![
+            HenyeyGreenstein::new(0.9).unwrap(),
+            HenyeyGreenstein::new(-0.3).unwrap(),
+        ]));
+        let q = [0.6, 0.4];
+        let n = 400_000;
+        let mut rng = BatchRng::from_seed(12);
+        let mut scratch = [0.0; 2];
+        let (mut s, mut ss) = ([0.0; 2], [0.0; 2]);
+        for _ in 0..n {
+            let mut row = q;
+            let (d, f) =
+                m.sample_direction_for_spectrum(DVec3::Y, &mut row, &mut scratch, &mut rng);
+            for j in 0..2 {
+                let v = row[j] * f / q[j] * d.y;
+                s[j] += v;
+                ss[j] += v * v;
+            }
+        }
+        for (j, g) in [0.9, -0.3].into_iter().enumerate() {
+            let mean = s[j] / n as f64;
+            let se = ((ss[j] / n as f64 - mean * mean) / n as f64).sqrt();
+            assert!(
+                (mean - g).abs() < 4.0 * se,
+                "bin {j}: {mean} +- {se} vs g = {g}"
+            );
+        }
     }
 
     #[test]
@@ -160,7 +225,8 @@ mod tests {
         let mut scratch = [0.0; 3];
         for _ in 0..1000 {
             let mut row = [0.2, 0.5, 0.3];
-            let (_, f) = m.sample_direction_for_spectrum(DVec3::X, &mut row, &mut scratch, &mut rng);
+            let (_, f) =
+                m.sample_direction_for_spectrum(DVec3::X, &mut row, &mut scratch, &mut rng);
             assert!((f - 1.0).abs() < 1e-14);
             for (r, q) in row.iter().zip([0.2, 0.5, 0.3]) {
                 assert!((r - q).abs() < 1e-14);

@@ -55,7 +55,10 @@ mod tests {
     fn same_spec_is_computed_once() {
         let a = grain_optics(&spec(7.25)).unwrap();
         let b = grain_optics(&spec(7.25)).unwrap();
-        assert!(Arc::ptr_eq(&a, &b), "second call must reuse the first tables");
+        assert!(
+            Arc::ptr_eq(&a, &b),
+            "second call must reuse the first tables"
+        );
         // any input that changes the optics changes the key
         let c = grain_optics(&spec(7.5)).unwrap();
         assert!(!Arc::ptr_eq(&a, &c));

@@ -187,7 +187,10 @@ mod tests {
             panic!()
         };
         assert!((geometric_std - 1.455_71).abs() < 1e-5, "{geometric_std}");
-        assert!((median_diameter_um - 15.0 * 0.655_09).abs() < 1e-4, "{median_diameter_um}");
+        assert!(
+            (median_diameter_um - 15.0 * 0.655_09).abs() < 1e-4,
+            "{median_diameter_um}"
+        );
     }
 
     #[test]
@@ -214,7 +217,10 @@ mod tests {
     fn weight_to_volume_fraction() {
         // 40 wt% YAG (4.55) in silicone (1.1): c = 0.4/4.55 / (0.4/4.55 + 0.6/1.1) = 0.1388
         let c = volume_fraction_from_weight(0.4, 4.55, 1.1).unwrap();
-        assert!((c - 0.087_912 / (0.087_912 + 0.545_455)).abs() < 1e-5, "{c}");
+        assert!(
+            (c - 0.087_912 / (0.087_912 + 0.545_455)).abs() < 1e-5,
+            "{c}"
+        );
         assert_eq!(volume_fraction_from_weight(0.0, 4.55, 1.1).unwrap(), 0.0);
         assert_eq!(volume_fraction_from_weight(1.0, 4.55, 1.1).unwrap(), 1.0);
         // equal densities: weight fraction is volume fraction

@@ -135,7 +135,9 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
     });
     let mut out = GrainOptics {
         spec: spec.clone(),
-        x_median: (0..bins).map(|k| spec.x(d.median_diameter_um(), k)).collect(),
+        x_median: (0..bins)
+            .map(|k| spec.x(d.median_diameter_um(), k))
+            .collect(),
         c_sca_mm2: vec![0.0; bins],
         c_abs_mm2: vec![0.0; bins],
         q_sca: vec![0.0; bins],
@@ -349,7 +351,12 @@ mod tests {
             assert_eq!(g.q_sca[k], o.q_sca);
             assert!((g.c_abs_mm2[k] - o.q_abs * area).abs() <= 1e-15 * area);
             let t = g.phase.as_ref().unwrap().table(k);
-            assert!((t.mean_cos() - o.g).abs() < 1e-3, "bin {k}: {} vs {}", t.mean_cos(), o.g);
+            assert!(
+                (t.mean_cos() - o.g).abs() < 1e-3,
+                "bin {k}: {} vs {}",
+                t.mean_cos(),
+                o.g
+            );
         }
         // 12 % by volume: mu_t = c Q_ext (pi d^2/4) / (pi d^3/6) = 1.5 c Q_ext / d ~ 24/mm
         let (s, a) = g.coefficients_per_mm(0.12);
@@ -401,7 +408,11 @@ mod tests {
             let t = ens.phase.as_ref().unwrap().table(k);
             // the table's fixed 48-node size average against the adaptive g: the sharp
             // resonances of clear spheres at x ~ 35 alias on 48 nodes, a few 1e-3 in <cos>
-            assert!((t.mean_cos() - g).abs() < 5e-3, "table <cos> {} vs g {g}", t.mean_cos());
+            assert!(
+                (t.mean_cos() - g).abs() < 5e-3,
+                "table <cos> {} vs g {g}",
+                t.mean_cos()
+            );
             let rel_v = v / w_sum / d.mean_volume_mm3() - 1.0;
             assert!(rel_v.abs() < 1e-9, "mean volume: {rel_v:e}");
         }
@@ -411,7 +422,10 @@ mod tests {
     fn refuses_inconsistent_specs() {
         let mut spec = led_spec(4, SizeDistribution::monodisperse(15.0).unwrap(), false);
         spec.k_particle.pop();
-        assert!(build(&spec).unwrap_err().0.contains("one imaginary index per bin"));
+        assert!(build(&spec)
+            .unwrap_err()
+            .0
+            .contains("one imaginary index per bin"));
         let mut spec = led_spec(4, SizeDistribution::monodisperse(15.0).unwrap(), false);
         spec.k_particle[1] = -1e-3;
         assert!(build(&spec).unwrap_err().0.contains("k = -0.001"));
@@ -425,7 +439,10 @@ mod tests {
         let spec = led_spec(64, SizeDistribution::monodisperse(15.0).unwrap(), true);
         let g = build(&spec).unwrap();
         let n = g.phase.as_ref().unwrap().cos_grid().len();
-        println!("LED grain tables: 64 bins x {n} angles in {:.3} s", g.build_s);
+        println!(
+            "LED grain tables: 64 bins x {n} angles in {:.3} s",
+            g.build_s
+        );
         assert!(g.build_s < 1.0);
     }
 }

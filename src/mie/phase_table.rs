@@ -28,7 +28,8 @@ pub fn cos_grid(x_max: f64) -> Vec<f64> {
 /// largest grains: the median's step is enough there).
 pub fn cos_grid_for(x_peak: f64, x_ripple: f64) -> Vec<f64> {
     let x = x_peak.max(1.0);
-    let h_max = (PI / (8.0 * x_ripple.clamp(1.0, x))).clamp(0.05f64.to_radians(), 1f64.to_radians());
+    let h_max =
+        (PI / (8.0 * x_ripple.clamp(1.0, x))).clamp(0.05f64.to_radians(), 1f64.to_radians());
     let h0 = (0.1 / x).min(h_max);
     let mut theta = vec![0.0];
     let mut t = 0.0f64;
@@ -66,8 +67,7 @@ impl PhaseTableSet {
     /// one row per bin; each row's linear interpolant is normalised to 1 over the sphere.
     pub fn from_values(cos: Vec<f64>, rows: &[Vec<f64>]) -> Result<Self, MieError> {
         let n = cos.len();
-        if n < 2 || cos[0] != -1.0 || cos[n - 1] != 1.0 || cos.windows(2).any(|w| w[1] <= w[0])
-        {
+        if n < 2 || cos[0] != -1.0 || cos[n - 1] != 1.0 || cos.windows(2).any(|w| w[1] <= w[0]) {
             return Err(MieError::new(
                 "a phase table needs cosines ascending strictly from -1 to 1",
             ));
@@ -93,7 +93,7 @@ impl PhaseTableSet {
                 moment += h * (c0 * (p0 + 0.5 * d) + h * (0.5 * p0 + d / 3.0));
             }
             let total = acc[n - 1];
-            if !(total > 0.0) {
+            if total.is_nan() || total <= 0.0 {
                 return Err(MieError::new(format!(
                     "phase table of bin {k}: the phase function is zero everywhere"
                 )));
@@ -149,7 +149,10 @@ impl PhaseTableSet {
     /// Density of bin `k` at a located cosine.
     #[inline]
     pub fn pdf_located(&self, k: usize, (j, t): (usize, f64)) -> f64 {
-        let (p0, p1) = (self.pdf[j * self.bins + k], self.pdf[(j + 1) * self.bins + k]);
+        let (p0, p1) = (
+            self.pdf[j * self.bins + k],
+            self.pdf[(j + 1) * self.bins + k],
+        );
         p0 + t * (p1 - p0)
     }
 
@@ -157,7 +160,10 @@ impl PhaseTableSet {
     #[inline]
     pub fn pdf_all_located(&self, (j, t): (usize, f64), out: &mut [f64]) {
         let b = self.bins;
-        let (row0, row1) = (&self.pdf[j * b..(j + 1) * b], &self.pdf[(j + 1) * b..(j + 2) * b]);
+        let (row0, row1) = (
+            &self.pdf[j * b..(j + 1) * b],
+            &self.pdf[(j + 1) * b..(j + 2) * b],
+        );
         for ((o, p0), p1) in out.iter_mut().zip(row0).zip(row1) {
             *o = p0 + t * (p1 - p0);
         }
@@ -174,7 +180,10 @@ impl PhaseTableSet {
         let n = self.cos.len();
         let (j, t) = self.locate(c);
         let h = self.cos[j + 1] - self.cos[j];
-        let (p0, p1) = (self.pdf[j * self.bins + k], self.pdf[(j + 1) * self.bins + k]);
+        let (p0, p1) = (
+            self.pdf[j * self.bins + k],
+            self.pdf[(j + 1) * self.bins + k],
+        );
         let f = &self.cdf[k * n..(k + 1) * n];
         (f[j] + 2.0 * PI * h * t * (p0 + 0.5 * t * (p1 - p0))).clamp(0.0, 1.0)
     }
@@ -328,7 +337,11 @@ mod tests {
         for i in 0..=1000 {
             let u = i as f64 / 1000.0 * (1.0 - 1e-12);
             let c = tab.sample_cos(u);
-            assert!((tab.cdf(c) - u).abs() < 1e-9, "u = {u}: cdf(sample) = {}", tab.cdf(c));
+            assert!(
+                (tab.cdf(c) - u).abs() < 1e-9,
+                "u = {u}: cdf(sample) = {}",
+                tab.cdf(c)
+            );
         }
         assert_eq!(tab.sample_cos(0.0), -1.0);
     }
@@ -339,7 +352,10 @@ mod tests {
         // reproduce Mie's g to the grid's interpolation error (5e-4 absolute).
         let (t, g, x) = led_table();
         let tab = t.table(0);
-        println!("LED grain at 450 nm: x = {x:.2}, g = {g:.6}, table <cos> = {:.6}", tab.mean_cos());
+        println!(
+            "LED grain at 450 nm: x = {x:.2}, g = {g:.6}, table <cos> = {:.6}",
+            tab.mean_cos()
+        );
         assert!((tab.mean_cos() - g).abs() < 5e-4);
         let total = 2.0 * PI * {
             let c = t.cos_grid();
@@ -366,18 +382,29 @@ mod tests {
         let obs = histogram(samples.iter().copied(), &edges);
         let exp = histogram_expected_from_cdf(&edges, |c| tab.cdf(c), n as f64);
         let r = chi2_test(&obs, &exp, 5.0, 0.01, 2);
-        println!("table sampler: chi2 = {:.1}, dof = {}, p = {:.4}", r.statistic, r.dof, r.p_value);
+        println!(
+            "table sampler: chi2 = {:.1}, dof = {}, p = {:.4}",
+            r.statistic, r.dof, r.p_value
+        );
         assert!(r.passed, "{}", r.table);
         // (2) the peak itself, theta < 3/x, in 60 cells uniform in theta
         let th_max = 3.0 / x;
-        let mut edges: Vec<f64> = (0..=60).map(|i| (th_max * (60 - i) as f64 / 60.0).cos()).collect();
+        let mut edges: Vec<f64> = (0..=60)
+            .map(|i| (th_max * (60 - i) as f64 / 60.0).cos())
+            .collect();
         edges[60] = 1.0;
         let obs = histogram(samples.iter().copied(), &edges);
         let exp = histogram_expected_from_cdf(&edges, |c| tab.cdf(c), n as f64);
         let r = chi2_test(&obs, &exp, 5.0, 0.01, 2);
-        println!("forward peak: chi2 = {:.1}, dof = {}, p = {:.4}", r.statistic, r.dof, r.p_value);
+        println!(
+            "forward peak: chi2 = {:.1}, dof = {}, p = {:.4}",
+            r.statistic, r.dof, r.p_value
+        );
         assert!(r.passed, "{}", r.table);
-        assert!(exp.iter().sum::<f64>() > 0.3 * n as f64, "the peak holds the diffraction lobe");
+        assert!(
+            exp.iter().sum::<f64>() > 0.3 * n as f64,
+            "the peak holds the diffraction lobe"
+        );
     }
 
     #[test]

@@ -111,7 +111,7 @@ impl SphereSolver {
         cos_theta: &[f64],
     ) -> Result<(SphereOptics, Vec<f64>), MieError> {
         let (o, s1, s2) = self.amplitudes(x, m, cos_theta)?;
-        if !(o.q_sca > 0.0) {
+        if o.q_sca.is_nan() || o.q_sca <= 0.0 {
             return Err(MieError::new(format!(
                 "the sphere x = {x:e}, m = {} + {}i scatters nothing (Q_sca = {}): it has no \
                  phase function",
@@ -232,7 +232,8 @@ mod tests {
             let s34 = p.im / s11(i);
             // POL, S33, S34 are printed to 6 decimals of a number of order 1 (0.xxxxxxE+00);
             // at 0 and 180 degrees the book prints exact zeros and ones.
-            for (ours, published, name) in [(pol, r[2], "POL"), (s33, r[3], "S33"), (s34, r[4], "S34")]
+            for (ours, published, name) in
+                [(pol, r[2], "POL"), (s33, r[3], "S33"), (s34, r[4], "S34")]
             {
                 if published == 0.0 || published.abs() == 1.0 {
                     assert!((ours - published).abs() < 1e-9, "{name} at {ang}: {ours}");
@@ -260,7 +261,10 @@ mod tests {
         let mut s = SphereSolver::new();
         let mu: Vec<f64> = (0..37).map(|i| cosd(5.0 * i as f64)).collect();
         let mut cases = 0;
-        for line in text.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+        for line in text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.is_empty())
+        {
             let v: Vec<f64> = line.split(',').map(|t| t.trim().parse().unwrap()).collect();
             let (x, m) = (v[0], c(v[1], v[2]));
             let (q_ext, q_sca, g) = (v[3], v[4], v[5]);
@@ -292,14 +296,38 @@ mod tests {
     fn wiscombe_miev0_test_cases() {
         // x, Re m, Im m, then MIEV0's Q_sca and g, then Du's Q_ext and Q_sca (NaN: not in Du)
         let cases: [(f64, f64, f64, f64, f64, f64, f64); 15] = [
-            (0.099, 0.75, 0.0, 0.000007, 0.001448, 7.417859e-06, 7.417859e-06),
-            (0.101, 0.75, 0.0, 0.000008, 0.001507, 8.033538e-06, 8.033538e-06),
+            (
+                0.099,
+                0.75,
+                0.0,
+                0.000007,
+                0.001448,
+                7.417859e-06,
+                7.417859e-06,
+            ),
+            (
+                0.101,
+                0.75,
+                0.0,
+                0.000008,
+                0.001507,
+                8.033538e-06,
+                8.033538e-06,
+            ),
             (10.0, 0.75, 0.0, 2.232265, 0.896473, 2.232265, 2.232265),
             (1000.0, 0.75, 0.0, 1.997908, 0.844944, 1.997908, 1.997908),
             (1.0, 1.33, 1e-5, 0.093923, 0.184517, f64::NAN, f64::NAN),
             (100.0, 1.33, 1e-5, 2.096594, 0.868959, 2.101321, 2.096594),
             (10000.0, 1.33, 1e-5, 1.723857, 0.907840, 2.004089, 1.723857),
-            (0.055, 1.5, 1.0, 0.000011, 0.000491, 0.10149104, 1.131687e-05),
+            (
+                0.055,
+                1.5,
+                1.0,
+                0.000011,
+                0.000491,
+                0.10149104,
+                1.131687e-05,
+            ),
             (0.056, 1.5, 1.0, 0.000012, 0.000509, 0.1033467, 1.216311e-05),
             (1.0, 1.5, 1.0, 0.663454, 0.192136, f64::NAN, f64::NAN),
             (100.0, 1.5, 1.0, 1.283697, 0.850252, 2.097502, 1.283697),
@@ -356,11 +384,17 @@ mod tests {
                 let o = s.optics(x, m).unwrap();
                 let q_sca = 8.0 / 3.0 * x.powi(4) * k.norm_sqr();
                 let rel = (o.q_sca / q_sca - 1.0).abs();
-                assert!(rel < 5.0 * x * x, "m = {m}, x = {x}: Q_sca rel. error {rel:e}");
+                assert!(
+                    rel < 5.0 * x * x,
+                    "m = {m}, x = {x}: Q_sca rel. error {rel:e}"
+                );
                 if m.im > 0.0 {
                     let q_abs = 4.0 * x * k.im;
                     let rel = (o.q_abs / q_abs - 1.0).abs();
-                    assert!(rel < 5.0 * x * x, "m = {m}, x = {x}: Q_abs rel. error {rel:e}");
+                    assert!(
+                        rel < 5.0 * x * x,
+                        "m = {m}, x = {x}: Q_abs rel. error {rel:e}"
+                    );
                 }
                 // Rayleigh scattering is symmetric fore and aft: g = O(x^2)
                 assert!(o.g.abs() < x * x, "m = {m}, x = {x}: g = {}", o.g);
@@ -378,7 +412,11 @@ mod tests {
             for x in [100.0, 1000.0, 10000.0, 20000.0] {
                 let o = s.optics(x, m).unwrap();
                 let dev = (o.q_ext - 2.0).abs();
-                assert!(dev < 3.0 * x.powf(-2.0 / 3.0), "m = {m}, x = {x}: Q_ext = {}", o.q_ext);
+                assert!(
+                    dev < 3.0 * x.powf(-2.0 / 3.0),
+                    "m = {m}, x = {x}: Q_ext = {}",
+                    o.q_ext
+                );
                 if m.im >= 0.1 {
                     // no resonance ripple when absorbing: monotonic approach
                     assert!(dev < last, "m = {m}, x = {x}");
@@ -422,7 +460,11 @@ mod tests {
             // the optical theorem cancels for tiny non-absorbing spheres (Re S ~ x^6 against
             // Im S ~ x^3): relative 1e-6 there, 1e-10 elsewhere
             let tol = if x < 0.1 { 1e-6 } else { 1e-10 };
-            assert!(rel < tol, "x = {x}, m = {m}: optical theorem {q_ext_theorem} vs {}", o.q_ext);
+            assert!(
+                rel < tol,
+                "x = {x}, m = {m}: optical theorem {q_ext_theorem} vs {}",
+                o.q_ext
+            );
 
             let n = scatrs::mie::default_n_max(x) + 2;
             let (nodes, weights) = rule(n);
@@ -440,7 +482,11 @@ mod tests {
             // (scatrs, mie::ValidatedDomain): tolerance 1e-12 + x^2 2^-52.
             let tol = 1e-12 + x * x * f64::EPSILON;
             assert!((total - 1.0).abs() < tol, "x = {x}: int p dOmega = {total}");
-            assert!((mean - o.g).abs() < tol, "x = {x}: first moment {mean} vs g {}", o.g);
+            assert!(
+                (mean - o.g).abs() < tol,
+                "x = {x}: first moment {mean} vs g {}",
+                o.g
+            );
         }
     }
 

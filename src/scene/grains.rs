@@ -92,13 +92,21 @@ pub fn grain_coefficients(
                 PhaseChoice::Table => {
                     PhaseModel::Table(optics.phase.clone().expect("tables were asked for"))
                 }
-                PhaseChoice::Hg => {
-                    let g = match ph.g {
-                        Some(g) => g,
-                        None => scattering_weighted_g(&optics.g, &optics.c_sca_mm2),
-                    };
-                    PhaseModel::Hg(HenyeyGreenstein::new(g).map_err(|e| (format!("{q}.g"), e))?)
-                }
+                // Mie's g per bin (the lobe changes with absorption: 0.84 to 0.91 across
+                // the LED's grid), or one g for all bins where the config gives it
+                PhaseChoice::Hg => match ph.g {
+                    Some(g) => {
+                        PhaseModel::Hg(HenyeyGreenstein::new(g).map_err(|e| (format!("{q}.g"), e))?)
+                    }
+                    None => PhaseModel::HgPerBin(std::sync::Arc::new(
+                        optics
+                            .g
+                            .iter()
+                            .map(|&g| HenyeyGreenstein::new(g))
+                            .collect::<Result<_, _>>()
+                            .map_err(|e| (q.to_string(), e))?,
+                    )),
+                },
             };
             Ok(GrainCoefficients {
                 mu_s_per_mm: mu_s,
@@ -200,8 +208,12 @@ fn size_distribution(q: &str, ph: &ParticlesConfig) -> Result<SizeDistribution, 
             ))?;
             SizeDistribution::monodisperse(d).map_err(err("diameter_um"))
         }
-        SizeDistributionKind::Lognormal => match (ph.diameter_um, ph.geometric_std, ph.d50_um, ph.span)
-        {
+        SizeDistributionKind::Lognormal => match (
+            ph.diameter_um,
+            ph.geometric_std,
+            ph.d50_um,
+            ph.span,
+        ) {
             (Some(d), Some(s), None, None) => {
                 SizeDistribution::lognormal(d, s).map_err(err("geometric_std"))
             }
@@ -234,12 +246,20 @@ fn absorption(
     match (&ph.absorption_per_mm, &ph.extinction_index) {
         (Some(a), None) => {
             let alpha = per_bin("absorption_per_mm", a)?;
-            let k = alpha.iter().zip(lambda_nm).map(|(&a, &l)| to_k(a, l)).collect();
+            let k = alpha
+                .iter()
+                .zip(lambda_nm)
+                .map(|(&a, &l)| to_k(a, l))
+                .collect();
             Ok((alpha, k))
         }
         (None, Some(k)) => {
             let k = per_bin("extinction_index", k)?;
-            let alpha = k.iter().zip(lambda_nm).map(|(&k, &l)| k / to_k(1.0, l)).collect();
+            let alpha = k
+                .iter()
+                .zip(lambda_nm)
+                .map(|(&k, &l)| k / to_k(1.0, l))
+                .collect();
             Ok((alpha, k))
         }
         (None, None) => Ok((vec![0.0; grid.bins], vec![0.0; grid.bins])),
@@ -311,14 +331,25 @@ mod tests {
                 g.mu_a_per_mm[k]
             );
             assert!((g.mu_s_per_mm[k] / (1.5 * 0.12 * q_sca / 0.015) - 1.0).abs() < 1e-12);
-            assert!((2.0..2.2).contains(&(q_sca + q_abs)), "large spheres: Q_ext ~ 2");
+            assert!(
+                (2.0..2.2).contains(&(q_sca + q_abs)),
+                "large spheres: Q_ext ~ 2"
+            );
             assert!((0.85..0.95).contains(&optics.g[k]), "forward scattering");
         }
         let hg = scattering_weighted_g(&optics.g, &optics.c_sca_mm2);
-        let (lo, hi) = optics.g.iter().fold((1.0f64, -1.0f64), |(a, b), &g| (a.min(g), b.max(g)));
-        println!("Mie g over the grid: {lo:.4} to {hi:.4}; scattering-weighted (phase = hg): {hg:.4}");
+        let (lo, hi) = optics
+            .g
+            .iter()
+            .fold((1.0f64, -1.0f64), |(a, b), &g| (a.min(g), b.max(g)));
+        println!(
+            "Mie g over the grid: {lo:.4} to {hi:.4}; scattering-weighted (phase = hg): {hg:.4}"
+        );
         // blue is absorbed (the phosphor's excitation band), yellow is not
-        let (kb, ky) = (scene.grid.bin_of(450.0).unwrap(), scene.grid.bin_of(560.0).unwrap());
+        let (kb, ky) = (
+            scene.grid.bin_of(450.0).unwrap(),
+            scene.grid.bin_of(560.0).unwrap(),
+        );
         assert!(optics.q_abs[kb] > 0.2 && optics.q_abs[ky] < 1e-3);
     }
 
@@ -326,7 +357,10 @@ mod tests {
     fn concentration_sweep_reuses_the_tables() {
         let a = cap_grains(&led(&["cap.phosphor.volume_fraction=0.06"])).unwrap();
         let b = cap_grains(&led(&["cap.phosphor.volume_fraction=0.18"])).unwrap();
-        assert!(Arc::ptr_eq(a.mie.as_ref().unwrap(), b.mie.as_ref().unwrap()));
+        assert!(Arc::ptr_eq(
+            a.mie.as_ref().unwrap(),
+            b.mie.as_ref().unwrap()
+        ));
         let (PhaseModel::Table(ta), PhaseModel::Table(tb)) = (&a.phase, &b.phase) else {
             panic!("tables expected")
         };
@@ -342,7 +376,14 @@ mod tests {
         let w = 0.12 * 4.55 / (0.12 * 4.55 + 0.88 * 1.1);
         let by_volume = cap_grains(&led(&[])).unwrap();
         let mut c = led(&[]);
-        let ph = c.config.body.get_mut("cap").unwrap().phosphor.as_mut().unwrap();
+        let ph = c
+            .config
+            .body
+            .get_mut("cap")
+            .unwrap()
+            .phosphor
+            .as_mut()
+            .unwrap();
         ph.volume_fraction = None;
         ph.weight_fraction = Some(w);
         ph.density_g_per_cm3 = Some(4.55);
@@ -355,12 +396,26 @@ mod tests {
         let scene = build_scene(&led(&[])).unwrap();
         let kb = scene.grid.bin_of(450.0).unwrap();
         let mut c = led(&[]);
-        let ph = c.config.body.get_mut("cap").unwrap().phosphor.as_mut().unwrap();
+        let ph = c
+            .config
+            .body
+            .get_mut("cap")
+            .unwrap()
+            .phosphor
+            .as_mut()
+            .unwrap();
         let alpha = by_volume.mie.as_ref().unwrap().spec.k_particle[kb]
             / (scene.grid.centre_nm(kb) * 1e-6 / (4.0 * PI));
         ph.absorption_per_mm = Some(crate::config::SpectrumConfig::Constant(alpha));
         let a = cap_grains(&c).unwrap();
-        let ph = c.config.body.get_mut("cap").unwrap().phosphor.as_mut().unwrap();
+        let ph = c
+            .config
+            .body
+            .get_mut("cap")
+            .unwrap()
+            .phosphor
+            .as_mut()
+            .unwrap();
         ph.absorption_per_mm = None;
         let k450 = alpha * 450e-6 / (4.0 * PI);
         ph.extinction_index = Some(crate::config::SpectrumConfig::Constant(k450));
@@ -376,29 +431,57 @@ mod tests {
     #[test]
     fn refusals_name_the_field() {
         let e = err(&["cap.phosphor.g=0.8"]);
-        assert!(e.contains("body.cap.phosphor.g") && e.contains("phase = \"hg\""), "{e}");
+        assert!(
+            e.contains("body.cap.phosphor.g") && e.contains("phase = \"hg\""),
+            "{e}"
+        );
         let e = err(&["cap.phosphor.weight_fraction=0.3"]);
-        assert!(e.contains("body.cap.phosphor.weight_fraction") && e.contains("exactly one"), "{e}");
+        assert!(
+            e.contains("body.cap.phosphor.weight_fraction") && e.contains("exactly one"),
+            "{e}"
+        );
         let e = err(&["cap.phosphor.optics=\"geometric\""]);
         assert!(e.contains("body.cap.phosphor.phase"), "{e}");
-        let e = err(&["cap.phosphor.optics=\"geometric\"", "cap.phosphor.phase=\"hg\""]);
-        assert!(e.contains("body.cap.phosphor.g") && e.contains("missing"), "{e}");
-        let e = err(&["cap.phosphor.geometric_std=1.3", "cap.phosphor.size_distribution=\"monodisperse\""]);
+        let e = err(&[
+            "cap.phosphor.optics=\"geometric\"",
+            "cap.phosphor.phase=\"hg\"",
+        ]);
+        assert!(
+            e.contains("body.cap.phosphor.g") && e.contains("missing"),
+            "{e}"
+        );
+        let e = err(&[
+            "cap.phosphor.geometric_std=1.3",
+            "cap.phosphor.size_distribution=\"monodisperse\"",
+        ]);
         assert!(e.contains("body.cap.phosphor.size_distribution"), "{e}");
         let e = err(&["cap.phosphor.span=1.0"]);
         assert!(e.contains("log-normal is given by"), "{e}");
         let e = err(&["cap.phosphor.extinction_index=1e-3"]);
-        assert!(e.contains("body.cap.phosphor.extinction_index") && e.contains("at most one"), "{e}");
+        assert!(
+            e.contains("body.cap.phosphor.extinction_index") && e.contains("at most one"),
+            "{e}"
+        );
         let e = err(&["cap.phosphor.diameter_um=1e5"]);
         assert!(e.contains("body.cap.phosphor.diameter_um"), "{e}");
         let e = err(&["cap.phosphor.geometric_std=0.9"]);
-        assert!(e.contains("body.cap.phosphor.geometric_std") && e.contains("sigma_g"), "{e}");
+        assert!(
+            e.contains("body.cap.phosphor.geometric_std") && e.contains("sigma_g"),
+            "{e}"
+        );
     }
 
     #[test]
     fn lognormal_powder_by_d50_and_span_builds() {
         let mut c = led(&[]);
-        let ph = c.config.body.get_mut("cap").unwrap().phosphor.as_mut().unwrap();
+        let ph = c
+            .config
+            .body
+            .get_mut("cap")
+            .unwrap()
+            .phosphor
+            .as_mut()
+            .unwrap();
         ph.diameter_um = None;
         ph.d50_um = Some(15.0);
         ph.span = Some(0.8);
@@ -413,12 +496,20 @@ mod tests {
             }
         );
         let o = g.mie.as_ref().unwrap();
-        assert!(matches!(o.spec.distribution, SizeDistribution::LogNormal { .. }));
+        assert!(matches!(
+            o.spec.distribution,
+            SizeDistribution::LogNormal { .. }
+        ));
         // a spread of sizes keeps g near the monodisperse one of the same d50
         let mono = cap_grains(&led(&[])).unwrap();
         let mo = mono.mie.as_ref().unwrap();
         for k in (0..o.g.len()).step_by(8) {
-            assert!((o.g[k] - mo.g[k]).abs() < 0.03, "bin {k}: {} vs {}", o.g[k], mo.g[k]);
+            assert!(
+                (o.g[k] - mo.g[k]).abs() < 0.03,
+                "bin {k}: {} vs {}",
+                o.g[k],
+                mo.g[k]
+            );
         }
     }
 

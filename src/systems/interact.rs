@@ -113,12 +113,9 @@ pub fn interact(
             // spectrum, each bin reweighted (medium/phase_model.rs); the row's sum, 1 to
             // rounding, goes into the weight and the ledger's reweighting terms
             let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
-            let (dir, f) = m.phase.sample_direction_for_spectrum(
-                batch.dir[i],
-                row,
-                scratch,
-                &mut batch.rng,
-            );
+            let (dir, f) =
+                m.phase
+                    .sample_direction_for_spectrum(batch.dir[i], row, scratch, &mut batch.rng);
             let w = batch.weight[i];
             if f >= 1.0 {
                 ledger.reweight_gained_w += w * (f - 1.0);
