@@ -148,7 +148,7 @@ fn re_emission_is_isotropic() {
         &vec![0.0; nb],
         &vec![1.0; nb],
         &vec![0.0; nb],
-        HenyeyGreenstein::new(0.9).unwrap(),
+        fluoray::medium::PhaseModel::Hg(HenyeyGreenstein::new(0.9).unwrap()),
         fl,
     );
     let mut batch = PhotonBatch::new(nb);

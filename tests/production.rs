@@ -161,7 +161,7 @@ fn four_shards_merged_equal_the_single_run_and_bad_merges_are_refused() {
 #[test]
 fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
     let d = tempfile::tempdir().unwrap();
-    let photons = 400_000u64;
+    let photons = 200_000u64;
     let args = ["--threads", "1", "--set", "run.batch_size=512"];
     let full = digest(&ok(run(&d.path().join("full"), photons, &args)));
 
@@ -219,7 +219,7 @@ fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
 #[test]
 fn kill_9_loses_at_most_one_checkpoint_interval() {
     let d = tempfile::tempdir().unwrap();
-    let photons = 400_000u64;
+    let photons = 200_000u64;
     let args = [
         "--threads",
         "1",

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod merge;
+pub mod mie;
 pub mod optimise;
 pub mod report;
 pub mod run;
@@ -38,6 +39,9 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Find the value of one scalar that makes the central zone white (or a CCT, or xy).
     Optimise(optimise::OptimiseArgs),
+    /// Mie optics of one sphere: x, m, Q_ext, Q_sca, Q_abs, Q_back, g (and the phase
+    /// function with --angles).
+    Mie(mie::MieArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -58,6 +62,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Report(a) => report::report(&a),
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Optimise(a) => optimise::optimise(&a),
+        Command::Mie(a) => mie::run(&a),
     };
     match res {
         Ok(()) => 0,

@@ -46,7 +46,7 @@ pub fn coefficient_medium(
         &mu_s,
         &mu_a_fluorophore,
         &mu_a_binder,
-        phase,
+        crate::medium::PhaseModel::Hg(phase),
         yields,
     ))
 }

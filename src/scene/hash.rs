@@ -28,7 +28,14 @@ pub fn scene_hash(scene: &Scene) -> String {
     let mut h = Fnv(0xcbf2_9ce4_8422_2325);
     h.floats(&[scene.grid.lo_nm, scene.grid.hi_nm, scene.grid.bins as f64]);
     for m in &scene.media {
-        h.floats(&[m.refractive_index, m.phase.g()]);
+        h.floats(&[m.refractive_index]);
+        let g: Vec<f64> = (0..scene.grid.bins).map(|k| m.phase.mean_cos(k)).collect();
+        h.floats(&g);
+        h.text(match &m.phase {
+            crate::medium::PhaseModel::Hg(_) => "hg",
+            crate::medium::PhaseModel::HgPerBin(_) => "hg per bin",
+            crate::medium::PhaseModel::Table(_) => "table",
+        });
         h.floats(&m.mu_t_per_mm);
         h.floats(&m.scatter_albedo);
         h.floats(&m.phosphor_albedo);

@@ -6,6 +6,7 @@
 pub mod build;
 pub mod coefficients;
 pub mod entities;
+pub mod grains;
 pub mod hash;
 pub mod source;
 pub mod spectra;
