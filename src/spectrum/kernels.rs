@@ -244,3 +244,140 @@ mod tests {
         }
     }
 }
+
+/// Free-flight reweighting of a packet (physics.md section 4), in place:
+/// s_k <- s_k exp(-(mu_k - mu_bar) step) (times mu_k / mu_bar at a collision); returns the
+/// new sum of s. Vectorised with the branch-free `exp_lanes`.
+#[inline]
+pub fn attenuate(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { attenuate_avx2(s, mu, mu_bar, step, collided) };
+    }
+    attenuate_lanes(s, mu, mu_bar, step, collided)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn attenuate_avx2(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
+    attenuate_lanes(s, mu, mu_bar, step, collided)
+}
+
+#[inline(always)]
+fn attenuate_lanes(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
+    let n = s.len();
+    let mu = &mu[..n];
+    // the collision factor mu_k / mu_bar, or 1, without a branch per bin
+    let (mul, add) = if collided {
+        (1.0 / mu_bar, 0.0)
+    } else {
+        (0.0, 1.0)
+    };
+    let mut acc = [0.0; LANES];
+    let full = n - n % LANES;
+    let (sh, st) = s.split_at_mut(full);
+    for (vs, vm) in sh.chunks_exact_mut(LANES).zip(mu.chunks_exact(LANES)) {
+        let vm = lanes(vm);
+        let mut x = [0.0; LANES];
+        for l in 0..LANES {
+            x[l] = -(vm[l] - mu_bar) * step;
+        }
+        let e = exp_lanes(x);
+        for l in 0..LANES {
+            vs[l] *= e[l] * (vm[l] * mul + add);
+            acc[l] += vs[l];
+        }
+    }
+    let mut tail = 0.0;
+    for (v, &m) in st.iter_mut().zip(&mu[full..]) {
+        *v *= exp_scalar(-(m - mu_bar) * step) * (m * mul + add);
+        tail += *v;
+    }
+    reduce(acc, tail)
+}
+
+// exp by Cody-Waite reduction x = n ln2 + r, |r| <= ln2 / 2, and the Taylor series of e^r to
+// r^13 (truncation error below 4e-18 relative); 2^n built from the exponent bits. About
+// 1 ulp over [-708, 709]; below -708 it returns e^-708 (about 3e-308) instead of 0.
+const LOG2E: f64 = std::f64::consts::LOG2_E;
+const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // fdlibm: ln 2 with 32 trailing zero bits
+const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52: adding it rounds to an integer
+const INV_FACT: [f64; 14] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+    1.0 / 362880.0,
+    1.0 / 3628800.0,
+    1.0 / 39916800.0,
+    1.0 / 479001600.0,
+    1.0 / 6227020800.0,
+];
+
+#[inline(always)]
+fn exp_scalar(x: f64) -> f64 {
+    let x = x.max(-708.0).min(709.0);
+    let t = x * LOG2E + SHIFT;
+    let n = t - SHIFT;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let mut p = INV_FACT[13];
+    for c in INV_FACT[..13].iter().rev() {
+        p = p * r + c;
+    }
+    let ni = t.to_bits().wrapping_sub(SHIFT.to_bits());
+    p * f64::from_bits(ni.wrapping_add(1023) << 52)
+}
+
+#[inline(always)]
+fn exp_lanes(x: [f64; LANES]) -> [f64; LANES] {
+    let mut out = [0.0; LANES];
+    for l in 0..LANES {
+        out[l] = exp_scalar(x[l]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod exp_tests {
+    use super::*;
+
+    #[test]
+    fn exp_is_within_two_ulp_of_libm() {
+        let mut rng = crate::rng::BatchRng::from_seed(9);
+        for _ in 0..200_000 {
+            let x = (rng.uniform() - 0.5) * 1400.0;
+            let (a, b) = (exp_scalar(x), x.exp());
+            assert!(((a - b) / b).abs() < 4.5e-16, "exp({x}) = {a} vs {b}");
+        }
+        for x in [0.0, 1.0, -1.0, 1e-300, -708.0, 709.0] {
+            assert!(((exp_scalar(x) - f64::exp(x)) / f64::exp(x)).abs() < 4.5e-16);
+        }
+    }
+
+    #[test]
+    fn attenuation_matches_the_plain_loop_on_every_path() {
+        let mu: Vec<f64> = (0..67).map(|k| 2.0 + (k as f64 * 0.3).sin()).collect();
+        for collided in [false, true] {
+            let mut a: Vec<f64> = (0..67).map(|k| 1.0 / (1.0 + k as f64)).collect();
+            let mut b = a.clone();
+            let mut c = a.clone();
+            let s1 = attenuate(&mut a, &mu, 2.1, 0.37, collided);
+            let s2 = attenuate_lanes(&mut c, &mu, 2.1, 0.37, collided);
+            assert_eq!(s1, s2, "bit-identical on every path");
+            assert_eq!(a, c);
+            let mut s3 = 0.0;
+            for (v, &m) in b.iter_mut().zip(&mu) {
+                *v *= (-(m - 2.1) * 0.37f64).exp() * if collided { m / 2.1 } else { 1.0 };
+                s3 += *v;
+            }
+            assert!(((s1 - s3) / s3).abs() < 1e-14);
+        }
+    }
+}

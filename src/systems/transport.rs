@@ -7,6 +7,7 @@ use crate::photon::batch::WORLD;
 use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, Hit, PhotonBatch};
 use crate::scene::Scene;
+use crate::spectrum::kernels::{attenuate, dot};
 use glam::DVec3;
 
 /// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
@@ -88,10 +89,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             // sum_k s_k mu = mu, since the row sums to one
             m.mu_t_per_mm[0]
         } else {
-            row.iter()
-                .zip(&m.mu_t_per_mm)
-                .map(|(s, mu)| s * mu)
-                .sum::<f64>()
+            dot(row, &m.mu_t_per_mm)
         };
         let t = if mu_bar > 0.0 {
             -batch.rng.uniform_open0().ln() / mu_bar
@@ -117,19 +115,12 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             return;
         }
         // s_k <- s_k (mu_k / mu_bar)^[collided] exp(-(mu_k - mu_bar) step), renormalised
-        let mut sum = 0.0;
-        for (s, &mu) in row.iter_mut().zip(&m.mu_t_per_mm) {
-            let mut f = (-(mu - mu_bar) * step).exp();
-            if collided {
-                f *= mu / mu_bar;
-            }
-            *s *= f;
-            sum += *s;
-        }
+        let sum = attenuate(row, &m.mu_t_per_mm, mu_bar, step, collided);
         let w = batch.weight[i];
         if sum > 0.0 {
+            let inv = 1.0 / sum;
             for s in row.iter_mut() {
-                *s /= sum;
+                *s *= inv;
             }
         }
         if sum >= 1.0 {
