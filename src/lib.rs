@@ -23,6 +23,7 @@
 pub mod cli;
 pub mod colour;
 pub mod config;
+pub mod diagnostics;
 pub mod error;
 pub mod fluorescence;
 pub mod geometry;
@@ -36,6 +37,7 @@ pub mod rng;
 pub mod scene;
 pub mod spectrum;
 pub mod stats;
+pub mod study;
 pub mod systems;
 pub mod tally;
 pub mod validate;

@@ -5,6 +5,7 @@ pub mod merge;
 pub mod report;
 pub mod run;
 pub mod shard;
+pub mod study;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +33,8 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Write summary.json, PNG and CSV from a tally file.
     Report(report::ReportArgs),
+    /// Speed against accuracy: a grid of methods against a cached reference.
+    Study(study::StudyArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -50,6 +53,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Bench(a) => bench::bench(&a),
         Command::Merge(a) => merge::merge(&a),
         Command::Report(a) => report::report(&a),
+        Command::Study(a) => study::study(&a),
     };
     match res {
         Ok(()) => 0,

@@ -349,6 +349,9 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary, threads: u
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
         );
     }
+    for w in &summary.warnings {
+        eprintln!("{w}");
+    }
     if !summary.complete {
         eprintln!(
             "partial: {} of {} photons; figures are scaled to the whole run",

@@ -2,6 +2,7 @@
 //! error), the top-surface map as an sRGB PNG, and CSV spectra. Written atomically.
 
 pub mod csv;
+pub mod font;
 pub mod map_image;
 pub mod profile;
 pub mod summary;

@@ -42,6 +42,9 @@ pub struct Summary {
     pub engine: String,
     /// False when the run stopped before tracing every photon.
     pub complete: bool,
+    /// Where the methods are out of their depth (`crate::diagnostics`): code, message and
+    /// the safer method, if any.
+    pub warnings: Vec<crate::diagnostics::Warning>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -252,6 +255,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         tally_digest: crate::tally::tally_digest(t),
         engine: result.engine.to_string(),
         complete: !result.interrupted && t.photons == scene.run.photons,
+        warnings: crate::diagnostics::all(scene, t),
     }
 }
 

@@ -1,0 +1,94 @@
+//! Where a method is out of its depth: checks of the built scene (before tracing) and of a
+//! run's tallies (after), each producing a `Warning` with a code, a message naming the
+//! quantity and the threshold, and the safer method where one exists. `fluoray run` prints
+//! them on stderr; summary.json lists them under `warnings`. Thresholds are constants here,
+//! each with its reason, so that tests can build scenes on either side of them.
+
+pub mod extinction;
+pub mod lines;
+pub mod packing;
+pub mod trapping;
+
+use crate::scene::Scene;
+use crate::tally::RunTally;
+use serde::Serialize;
+
+/// One diagnostic: what is wrong, how badly, and what to do instead.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Warning {
+    /// Stable machine-readable code, e.g. `dense_packing`.
+    pub code: &'static str,
+    pub message: String,
+    /// The method (or setting) that avoids the problem, where fluoray has one.
+    pub safer_method: Option<String>,
+}
+
+impl Warning {
+    pub fn new(code: &'static str, message: String, safer_method: Option<String>) -> Self {
+        Self {
+            code,
+            message,
+            safer_method,
+        }
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "warning [{}]: {}", self.code, self.message)?;
+        if let Some(s) = &self.safer_method {
+            write!(f, "; safer: {s}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Checks that need only the scene (and its resolved config).
+pub fn scene_warnings(scene: &Scene) -> Vec<Warning> {
+    let mut w = packing::check(scene);
+    w.extend(lines::check(scene));
+    w.extend(extinction::check_scene(scene));
+    w
+}
+
+/// Checks of a run's tally (cut weight, interactions per photon, reweighting spread).
+pub fn run_warnings(scene: &Scene, tally: &RunTally) -> Vec<Warning> {
+    let mut w = trapping::check(scene, tally);
+    w.extend(extinction::check_run(scene, tally));
+    w
+}
+
+/// Every warning of a scene and its run.
+pub fn all(scene: &Scene, tally: &RunTally) -> Vec<Warning> {
+    let mut w = scene_warnings(scene);
+    w.extend(run_warnings(scene, tally));
+    w
+}
+
+/// The resolved config as a TOML table (the scene keeps it as text).
+pub(crate) fn config_table(scene: &Scene) -> toml::Table {
+    toml::from_str(&scene.config_toml).unwrap_or_default()
+}
+
+/// `body.<name>.phosphor` tables of the resolved config, by body name.
+pub(crate) fn phosphors(table: &toml::Table) -> Vec<(String, toml::Table)> {
+    let Some(bodies) = table.get("body").and_then(|b| b.as_table()) else {
+        return Vec::new();
+    };
+    bodies
+        .iter()
+        .filter_map(|(name, b)| {
+            let p = b.get("phosphor")?.as_table()?;
+            Some((name.clone(), p.clone()))
+        })
+        .collect()
+}
+
+/// A TOML number as f64 (integers included).
+pub(crate) fn number(v: Option<&toml::Value>) -> Option<f64> {
+    match v? {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
