@@ -2,10 +2,12 @@
 
 pub mod bench;
 pub mod merge;
+pub mod optimise;
 pub mod report;
 pub mod run;
 pub mod shard;
 pub mod study;
+pub mod sweep;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +37,10 @@ pub enum Command {
     Report(report::ReportArgs),
     /// Speed against accuracy: a grid of methods against a cached reference.
     Study(study::StudyArgs),
+    /// Run a scene at each value of one scalar (same seed): sweep.csv, fig7.png, fig8.png.
+    Sweep(sweep::SweepArgs),
+    /// Find the value of one scalar that makes the central zone white (or a CCT, or xy).
+    Optimise(optimise::OptimiseArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -54,6 +60,8 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Merge(a) => merge::merge(&a),
         Command::Report(a) => report::report(&a),
         Command::Study(a) => study::study(&a),
+        Command::Sweep(a) => sweep::sweep(&a),
+        Command::Optimise(a) => optimise::optimise(&a),
     };
     match res {
         Ok(()) => 0,

@@ -58,6 +58,8 @@ pub struct PhotonNumber {
 pub struct ColourSummary {
     pub central: Option<ZoneColour>,
     pub total: Option<FigureColour>,
+    /// lm, lm/W, CCT, Duv, Ra, blue/converted and packaging efficiency (report/lighting.rs).
+    pub lighting: Option<super::lighting::Lighting>,
 }
 
 /// Colour of a figure, each value with its jackknife standard error.
@@ -235,7 +237,11 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
             escaped_photons_per_s: t.ledger_value(LedgerTerm::EscapedPhotons),
             escaped_photons_per_s_std_error: se(t, LedgerTerm::EscapedPhotons as usize),
         },
-        colour: ColourSummary { central, total },
+        colour: ColourSummary {
+            central,
+            total,
+            lighting: Some(super::lighting::lighting(scene, t)),
+        },
         detectors,
         figures: scene
             .figures
@@ -264,21 +270,7 @@ fn se(t: &RunTally, i: usize) -> f64 {
 }
 
 fn term_of(i: usize) -> LedgerTerm {
-    [
-        LedgerTerm::Emitted,
-        LedgerTerm::Escaped,
-        LedgerTerm::Absorbed,
-        LedgerTerm::Heat,
-        LedgerTerm::RouletteKilled,
-        LedgerTerm::RouletteGained,
-        LedgerTerm::Lost,
-        LedgerTerm::ReweightGained,
-        LedgerTerm::ReweightLost,
-        LedgerTerm::EmittedPhotons,
-        LedgerTerm::EscapedPhotons,
-        LedgerTerm::Collisions,
-        LedgerTerm::Segments,
-    ][i]
+    LedgerTerm::ALL[i]
 }
 
 /// (emitted + gains - fates) / emitted: zero to rounding when the books close.
