@@ -23,8 +23,8 @@
 pub mod cli;
 pub mod colour;
 pub mod config;
-pub mod diagnostics;
 pub mod design;
+pub mod diagnostics;
 pub mod error;
 pub mod fluorescence;
 pub mod geometry;

@@ -180,9 +180,11 @@ pub fn study(a: &StudyArgs) -> Result<(), Error> {
         reference.flux_lm.value,
         reference.flux_lm.std_error
     );
+    // rungs outside, methods inside: load from other processes on a shared machine then
+    // falls on every method alike instead of on whichever ran during it
     let mut cells = Vec::new();
-    for m in &methods {
-        for (r, &n) in plan.ladder.iter().enumerate() {
+    for (r, &n) in plan.ladder.iter().enumerate() {
+        for m in &methods {
             let seed = 1 + r as u64;
             let scene = base.scene(m, n, seed)?;
             let result = trace(&scene, threads, Engine::Pipeline, false);

@@ -82,13 +82,24 @@ impl Base {
         };
         match self.scene(&probe, 1, 1) {
             Ok(_) => (vec![Phase::MieTable, Phase::MieHg], None),
-            Err(e) => (
-                vec![Phase::Config],
-                Some(format!(
-                    "phase axis: the config's own phase function only (Henyey-Greenstein); Mie \
-                     tables do not build here ({e})"
-                )),
-            ),
+            Err(e) => {
+                // the last line of a TOML error says what was refused
+                let e = e.to_string();
+                let why = e
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty() && *l != ")")
+                    .next_back()
+                    .unwrap_or("")
+                    .to_string();
+                (
+                    vec![Phase::Config],
+                    Some(format!(
+                        "phase axis: the config's own phase function only (Henyey-Greenstein); \
+                         Mie tables do not build here ({why})"
+                    )),
+                )
+            }
         }
     }
 }
