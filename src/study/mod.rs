@@ -88,8 +88,7 @@ impl Base {
                 let why = e
                     .lines()
                     .map(str::trim)
-                    .filter(|l| !l.is_empty() && *l != ")")
-                    .next_back()
+                    .rfind(|l| !l.is_empty() && *l != ")")
                     .unwrap_or("")
                     .to_string();
                 (
