@@ -7,6 +7,7 @@ pub mod optimise;
 pub mod report;
 pub mod run;
 pub mod shard;
+pub mod study;
 pub mod sweep;
 pub mod validate;
 
@@ -35,6 +36,8 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Write summary.json, PNG and CSV from a tally file.
     Report(report::ReportArgs),
+    /// Speed against accuracy: a grid of methods against a cached reference.
+    Study(study::StudyArgs),
     /// Run a scene at each value of one scalar (same seed): sweep.csv, fig7.png, fig8.png.
     Sweep(sweep::SweepArgs),
     /// Find the value of one scalar that makes the central zone white (or a CCT, or xy).
@@ -60,6 +63,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Bench(a) => bench::bench(&a),
         Command::Merge(a) => merge::merge(&a),
         Command::Report(a) => report::report(&a),
+        Command::Study(a) => study::study(&a),
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Optimise(a) => optimise::optimise(&a),
         Command::Mie(a) => mie::run(&a),
