@@ -39,7 +39,15 @@ fn close_clearance_warns_for_small_grains() {
         "cap.phosphor.volume_fraction=0.2",
         "cap.phosphor.diameter_um=0.3",
     ]));
-    assert_eq!(codes(&w), ["close_clearance"], "{w:?}");
+    // with Mie optics such small grains are also strongly non-grey (Rayleigh-like): that
+    // warning is right too
+    assert!(codes(&w).contains(&"close_clearance"), "{w:?}");
+    assert!(
+        codes(&w)
+            .iter()
+            .all(|c| ["close_clearance", "non_grey_extinction"].contains(c)),
+        "{w:?}"
+    );
 }
 
 #[test]
