@@ -301,8 +301,9 @@ fn attenuate_lanes(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: 
 // r^13 (truncation error below 4e-18 relative); 2^n built from the exponent bits. About
 // 1 ulp over [-708, 709]; below -708 it returns e^-708 (about 3e-308) instead of 0.
 const LOG2E: f64 = std::f64::consts::LOG2_E;
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // fdlibm: ln 2 with 32 trailing zero bits
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+// fdlibm's split of ln 2: a high part with 32 trailing zero bits (n * LN2_HI is exact) and the rest
+const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52: adding it rounds to an integer
 const INV_FACT: [f64; 14] = [
     1.0,
@@ -323,7 +324,7 @@ const INV_FACT: [f64; 14] = [
 
 #[inline(always)]
 fn exp_scalar(x: f64) -> f64 {
-    let x = x.max(-708.0).min(709.0);
+    let x = x.clamp(-708.0, 709.0);
     let t = x * LOG2E + SHIFT;
     let n = t - SHIFT;
     let r = (x - n * LN2_HI) - n * LN2_LO;
