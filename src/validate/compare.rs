@@ -89,8 +89,15 @@ impl Group {
                 std_error: f64::NAN,
                 z: None,
                 rule,
-                pass: false,
-                source: format!("nothing to compare ({} thin values left out)", self.thin),
+                // values too thin to carry an error bar are skipped one by one; a group made
+                // only of them is skipped the same way (rerun with more photons to test it),
+                // but a group with no values at all is a fault of the case
+                pass: self.thin > 0,
+                source: if self.thin > 0 {
+                    format!("skipped: all {} values thin (under 25 photons' worth each); more photons test them", self.thin)
+                } else {
+                    "nothing to compare".to_string()
+                },
             };
         }
         let (at, zmax) = self

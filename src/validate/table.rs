@@ -27,6 +27,7 @@ pub fn render(s: &SuiteResult) -> String {
             let z = match k.z {
                 Some(z) if z.is_finite() => format!("{z:+.2}"),
                 Some(_) => "nan".into(),
+                None if k.source.starts_with("skipped") => "skip".into(),
                 None => "exact".into(),
             };
             let _ = writeln!(
