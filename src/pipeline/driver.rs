@@ -4,6 +4,7 @@
 //! thread count. Memory is bounded by the pool of buffers, not by the photon count.
 
 use super::counters::StageCounters;
+use super::in_order::InOrder;
 use super::trace::trace_batch;
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
@@ -11,7 +12,6 @@ use crate::scene::Scene;
 use crate::systems::{detect::detect, emit::emit};
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
-use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -140,10 +140,9 @@ pub fn run_pipeline_from(
         drop(done_tx);
         drop(work_rx);
         // detection, in batch order
-        let mut pending: BTreeMap<u64, Work> = BTreeMap::new();
-        let mut next = batches.start;
+        let mut pending: InOrder<Work> = InOrder::new(batches.start);
         let mut scratch_tally = BatchTally::new(bins, scene.layout.blocks, scene.figures.len());
-        while next < batches.end {
+        while pending.next() < batches.end {
             let t = Instant::now();
             let Ok((w, c)) = done_rx.recv() else {
                 interrupted = true;
@@ -151,15 +150,14 @@ pub fn run_pipeline_from(
             };
             counters.collector_wait.record(t, 0);
             counters += c;
-            pending.insert(w.exits.batch_id, w);
-            while let Some(w) = pending.remove(&next) {
+            pending.push(w.exits.batch_id, w);
+            while let Some(w) = pending.pop_ready() {
                 let t = Instant::now();
                 detect(&w.exits, scene, &mut scratch_tally);
                 tally.add_batch(&scratch_tally);
                 counters.detection.record(t, w.exits.len());
                 on_batch(w.exits.photons, &tally);
                 let _ = free_tx.send(w);
-                next += 1;
             }
         }
         drop(free_tx);

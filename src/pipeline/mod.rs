@@ -3,6 +3,7 @@
 
 pub mod counters;
 pub mod driver;
+pub mod in_order;
 pub mod scalar;
 pub mod trace;
 

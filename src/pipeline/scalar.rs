@@ -7,6 +7,7 @@
 
 use super::counters::StageCounters;
 use super::driver::RunResult;
+use super::in_order::InOrder;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::rng::BatchRng;
 use crate::scene::Scene;
@@ -14,7 +15,6 @@ use crate::systems::detect::{bin_records, close_batch};
 use crate::systems::{emit::emit, interact::collide, refract::cross, transport::hop};
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
-use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -131,19 +131,17 @@ pub fn run_scalar_from(
             }));
         }
         drop(done_tx);
-        let mut pending: BTreeMap<u64, BatchTally> = BTreeMap::new();
-        let mut want = batches.start;
-        while want < batches.end {
+        let mut pending: InOrder<BatchTally> = InOrder::new(batches.start);
+        while pending.next() < batches.end {
             let Ok(t) = done_rx.recv() else {
                 interrupted = true;
                 break;
             };
-            pending.insert(t.batch_id, t);
-            while let Some(t) = pending.remove(&want) {
+            pending.push(t.batch_id, t);
+            while let Some(t) = pending.pop_ready() {
                 tally.add_batch(&t);
                 on_batch(t.photons, &tally);
                 let _ = free_tx.send(t);
-                want += 1;
             }
         }
         drop(free_tx);
