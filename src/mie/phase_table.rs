@@ -60,7 +60,13 @@ pub struct PhaseTableSet {
     cdf: Vec<f64>,
     /// Mean cosine of each bin's interpolated density.
     mean_cos: Vec<f64>,
+    /// Guide table, `GUIDE + 1` entries per bin: entry g is the first node whose CDF exceeds
+    /// g / GUIDE, so an inverse-CDF search scans only the nodes between two entries (the
+    /// same node a search of the whole row finds; a power of two keeps g / GUIDE exact).
+    guide: Vec<u32>,
 }
+
+const GUIDE: usize = 256;
 
 impl PhaseTableSet {
     /// Tables from phase-function values (any positive scale) at the ascending cosines `cos`,
@@ -107,12 +113,21 @@ impl PhaseTableSet {
             cdf[last] = 1.0;
             mean_cos.push(moment / total);
         }
+        let mut guide = Vec::with_capacity(bins * (GUIDE + 1));
+        for k in 0..bins {
+            let f = &cdf[k * n..(k + 1) * n];
+            for g in 0..=GUIDE {
+                let u = g as f64 / GUIDE as f64;
+                guide.push(f.partition_point(|&v| v <= u) as u32);
+            }
+        }
         Ok(Self {
             cos,
             bins,
             pdf,
             cdf,
             mean_cos,
+            guide,
         })
     }
 
@@ -194,8 +209,15 @@ impl PhaseTableSet {
     pub fn sample_located(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
         let f = &self.cdf[k * n..(k + 1) * n];
-        // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen)
-        let j = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
+        // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
+        // searched between the guide entries that bracket u
+        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
+        let base = k * (GUIDE + 1);
+        let (a, b) = (
+            self.guide[base + g] as usize,
+            self.guide[base + g + 1] as usize,
+        );
+        let j = (a + f[a..b].partition_point(|&v| v <= u)).clamp(1, n - 1) - 1;
         let h = self.cos[j + 1] - self.cos[j];
         // 2 pi h (p0 t + d t^2 / 2) = u - f[j], solved without cancellation
         let rho = (u - f[j]).max(0.0) / (2.0 * PI * h);
@@ -428,5 +450,31 @@ mod tests {
         assert!(PhaseTableSet::from_values(vec![-1.0, 0.5], &[vec![1.0, 1.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![0.0, 0.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![1.0, -1.0]]).is_err());
+    }
+
+    #[test]
+    fn guided_search_finds_the_cell_a_full_search_finds() {
+        let cos: Vec<f64> = (0..=400).map(|i| -1.0 + i as f64 / 200.0).collect();
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|k| {
+                cos.iter()
+                    .map(|c| (1.0 + c).powi(8 * k + 1) + 1e-3)
+                    .collect()
+            })
+            .collect();
+        let t = PhaseTableSet::from_values(cos.clone(), &rows).unwrap();
+        let n = cos.len();
+        let mut rng = crate::rng::BatchRng::from_seed(17);
+        for i in 0..100_000 {
+            let k = i % 3;
+            let u = if i < 300 {
+                (i as f64) / 300.0
+            } else {
+                rng.uniform()
+            };
+            let f = &t.cdf[k * n..(k + 1) * n];
+            let full = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
+            assert_eq!(t.sample_located(k, u).1 .0, full, "u = {u}, bin {k}");
+        }
     }
 }
