@@ -2,9 +2,7 @@
 
 use crate::config::load_config;
 use crate::error::Error;
-use crate::pipeline::{
-    driver::batch_count, run_pipeline, run_pipeline_from, run_scalar, run_scalar_from, RunResult,
-};
+use crate::pipeline::{driver::batch_count, run_pipeline_from, run_scalar_from, RunResult};
 use crate::scene::{build_scene, Scene};
 use crate::tally::file::{TallyFile, TallyHeader};
 use crate::tally::RunTally;
@@ -70,6 +68,32 @@ pub enum Engine {
     Scalar,
 }
 
+impl Engine {
+    /// The name tally headers and summaries use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Pipeline => "pipeline",
+            Engine::Scalar => "scalar",
+        }
+    }
+
+    /// Trace `batches` with this engine (see `run_pipeline_from`).
+    pub fn trace_from(
+        self,
+        scene: &Scene,
+        threads: usize,
+        batches: std::ops::Range<u64>,
+        resume: Option<RunTally>,
+        stop: &AtomicBool,
+        on_batch: &mut dyn FnMut(u64, &RunTally),
+    ) -> RunResult {
+        match self {
+            Engine::Pipeline => run_pipeline_from(scene, threads, batches, resume, stop, on_batch),
+            Engine::Scalar => run_scalar_from(scene, threads, batches, resume, stop, on_batch),
+        }
+    }
+}
+
 /// Collect `--photons`, `--seed`, `--estimator` as overrides so they are validated like the
 /// file's own values.
 pub fn overrides(a: &RunArgs) -> Vec<String> {
@@ -115,10 +139,7 @@ pub fn trace(scene: &Scene, threads: usize, engine: Engine, progress: bool) -> R
     let bar = progress_bar(scene, progress);
     let stop = AtomicBool::new(false);
     let n = batch_count(scene.run.photons, scene.run.batch_size);
-    let r = match engine {
-        Engine::Pipeline => run_pipeline(scene, threads, 0..n, &stop, &|p| bar.inc(p)),
-        Engine::Scalar => run_scalar(scene, threads, 0..n, &stop, &|p| bar.inc(p)),
-    };
+    let r = engine.trace_from(scene, threads, 0..n, None, &stop, &mut |p, _| bar.inc(p));
     bar.finish_and_clear();
     r
 }
@@ -191,10 +212,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         .unwrap_or_else(|| Path::new("out").join(&scene.name));
     let total_batches = batch_count(scene.run.photons, scene.run.batch_size);
     let assigned = super::shard::shard_batches(shard.0, shard.1, total_batches);
-    let engine_name = match a.engine {
-        Engine::Pipeline => "pipeline",
-        Engine::Scalar => "scalar",
-    };
+    let engine_name = a.engine.name();
     let header = |photons: u64, wall_s: f64| {
         TallyHeader::for_scene(&scene, engine_name, shard, assigned, photons, wall_s)
     };
@@ -252,24 +270,14 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         }
     };
     let start = resume.map(|f| f.tally);
-    let result = match a.engine {
-        Engine::Pipeline => run_pipeline_from(
-            &scene,
-            threads,
-            first..assigned.1,
-            start,
-            &stop,
-            &mut on_batch,
-        ),
-        Engine::Scalar => run_scalar_from(
-            &scene,
-            threads,
-            first..assigned.1,
-            start,
-            &stop,
-            &mut on_batch,
-        ),
-    };
+    let result = a.engine.trace_from(
+        &scene,
+        threads,
+        first..assigned.1,
+        start,
+        &stop,
+        &mut on_batch,
+    );
     bar.finish_and_clear();
     if let Some(e) = checkpoint_error {
         return Err(e);

@@ -286,6 +286,16 @@ mod tests {
         load_config(&path, &o).unwrap()
     }
 
+    fn cap_phosphor(c: &mut LoadedConfig) -> &mut crate::config::ParticlesConfig {
+        c.config
+            .body
+            .get_mut("cap")
+            .unwrap()
+            .phosphor
+            .as_mut()
+            .unwrap()
+    }
+
     fn cap_grains(c: &LoadedConfig) -> Result<GrainCoefficients, Fail> {
         let b = &c.config.body["cap"];
         let scene = build_scene(c).unwrap();
@@ -376,14 +386,7 @@ mod tests {
         let w = 0.12 * 4.55 / (0.12 * 4.55 + 0.88 * 1.1);
         let by_volume = cap_grains(&led(&[])).unwrap();
         let mut c = led(&[]);
-        let ph = c
-            .config
-            .body
-            .get_mut("cap")
-            .unwrap()
-            .phosphor
-            .as_mut()
-            .unwrap();
+        let ph = cap_phosphor(&mut c);
         ph.volume_fraction = None;
         ph.weight_fraction = Some(w);
         ph.density_g_per_cm3 = Some(4.55);
@@ -396,26 +399,12 @@ mod tests {
         let scene = build_scene(&led(&[])).unwrap();
         let kb = scene.grid.bin_of(450.0).unwrap();
         let mut c = led(&[]);
-        let ph = c
-            .config
-            .body
-            .get_mut("cap")
-            .unwrap()
-            .phosphor
-            .as_mut()
-            .unwrap();
+        let ph = cap_phosphor(&mut c);
         let alpha = by_volume.mie.as_ref().unwrap().spec.k_particle[kb]
             / (scene.grid.centre_nm(kb) * 1e-6 / (4.0 * PI));
         ph.absorption_per_mm = Some(crate::config::SpectrumConfig::Constant(alpha));
         let a = cap_grains(&c).unwrap();
-        let ph = c
-            .config
-            .body
-            .get_mut("cap")
-            .unwrap()
-            .phosphor
-            .as_mut()
-            .unwrap();
+        let ph = cap_phosphor(&mut c);
         ph.absorption_per_mm = None;
         let k450 = alpha * 450e-6 / (4.0 * PI);
         ph.extinction_index = Some(crate::config::SpectrumConfig::Constant(k450));
@@ -474,14 +463,7 @@ mod tests {
     #[test]
     fn lognormal_powder_by_d50_and_span_builds() {
         let mut c = led(&[]);
-        let ph = c
-            .config
-            .body
-            .get_mut("cap")
-            .unwrap()
-            .phosphor
-            .as_mut()
-            .unwrap();
+        let ph = cap_phosphor(&mut c);
         ph.diameter_um = None;
         ph.d50_um = Some(15.0);
         ph.span = Some(0.8);
