@@ -2,7 +2,7 @@
 //! fraction 0.12, and the whole LED run for both engines. `cargo bench --bench stages`.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use fluoray::cli::run::{load_scene, trace, Engine};
+use fluoray::engine::{self, Engine, TraceOptions};
 use fluoray::photon::exits::BatchLedger;
 use fluoray::photon::{ExitBatch, Fate, PhotonBatch};
 use fluoray::rng::BatchRng;
@@ -17,7 +17,7 @@ const BATCH: usize = 1024;
 
 fn led(photons: u64) -> Scene {
     let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
-    load_scene(
+    fluoray::scene::load(
         &cfg,
         &[
             format!("run.photons={photons}"),
@@ -129,7 +129,7 @@ fn whole_led(c: &mut Criterion) {
     for (name, engine) in [("pipeline", Engine::Pipeline), ("scalar", Engine::Scalar)] {
         for t in [1, threads] {
             g.bench_function(format!("{name}_{t}_threads"), |b| {
-                b.iter(|| trace(&scene, t, engine, false))
+                b.iter(|| engine::trace(&scene, TraceOptions::new(engine, t)))
             });
         }
     }

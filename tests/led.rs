@@ -142,12 +142,14 @@ fn led_yield_keeps_qy_one_on_the_grid() {
 
 #[test]
 fn digest_is_the_same_for_1_2_and_8_threads_in_both_engines() {
-    use fluoray::cli::run::{trace, Engine};
+    use fluoray::engine::{trace, Engine, TraceOptions};
     let scene = led(&["run.photons=5000", "run.batch_size=128"]);
     for engine in [Engine::Pipeline, Engine::Scalar] {
         let d: Vec<String> = [1, 2, 8]
             .iter()
-            .map(|&t| fluoray::tally::tally_digest(&trace(&scene, t, engine, false).tally))
+            .map(|&t| {
+                fluoray::tally::tally_digest(&trace(&scene, TraceOptions::new(engine, t)).tally)
+            })
             .collect();
         assert!(d.iter().all(|x| *x == d[0]), "{engine:?}: {d:?}");
     }
@@ -155,10 +157,10 @@ fn digest_is_the_same_for_1_2_and_8_threads_in_both_engines() {
 
 #[test]
 fn scalar_and_pipeline_engines_agree_within_errors() {
-    use fluoray::cli::run::{trace, Engine};
+    use fluoray::engine::{trace, Engine, TraceOptions};
     let scene = led(&["run.photons=30000"]);
-    let a = trace(&scene, 2, Engine::Pipeline, false);
-    let b = trace(&scene, 2, Engine::Scalar, false);
+    let a = trace(&scene, TraceOptions::new(Engine::Pipeline, 2));
+    let b = trace(&scene, TraceOptions::new(Engine::Scalar, 2));
     assert_ne!(
         fluoray::tally::tally_digest(&a.tally),
         fluoray::tally::tally_digest(&b.tally),

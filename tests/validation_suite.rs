@@ -3,7 +3,7 @@
 //! exact to rounding, so fewer photons widen the error bars, not the rules. Also: a wrong
 //! reference fails the command (exit 1), a bad case or expectation is bad input (exit 2).
 
-use fluoray::cli::run::Engine;
+use fluoray::engine::Engine;
 use fluoray::validate::{run_suite, table};
 use std::path::{Path, PathBuf};
 

@@ -1,12 +1,12 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
 pub mod bench;
+pub mod flags;
 pub mod merge;
 pub mod mie;
 pub mod optimise;
 pub mod report;
 pub mod run;
-pub mod shard;
 pub mod study;
 pub mod sweep;
 pub mod validate;

@@ -2,13 +2,12 @@
 //! makes the central zone white (or a given CCT or xy), with a 95 % interval over seeds;
 //! writes optimum.json.
 
-use super::sweep::{base_overrides, threads_of};
-use crate::design::optimise::{optimise as search_optimum, OptimiseSettings};
-use crate::design::sweep::progress_bar;
-use crate::design::{Target, VaryRange};
+use super::flags::{threads_of, EngineFlag};
+use super::sweep::base_overrides;
+use crate::design::OptimiseRequest;
 use crate::error::Error;
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
 pub struct OptimiseArgs {
@@ -35,6 +34,9 @@ pub struct OptimiseArgs {
     /// Transport worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Engine: the pipelined wavefront (default) or the scalar one-photon reference.
+    #[arg(long, value_enum, default_value_t = EngineFlag::Pipeline)]
+    pub engine: EngineFlag,
     /// Override any other scalar by its dotted path.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -45,57 +47,22 @@ pub struct OptimiseArgs {
 
 pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
     let threads = threads_of(a.threads)?;
-    let vary = VaryRange::parse(&a.vary)?;
-    let target = Target::parse(&a.target)?;
-    if a.seeds == 0 || a.photons == 0 {
-        return Err(Error::input("--seeds and --photons must be at least 1"));
-    }
-    let tolerance = a.tolerance.unwrap_or((vary.to - vary.from) / 500.0);
-    if !(tolerance > 0.0) {
-        return Err(Error::input(format!(
-            "--tolerance {tolerance}: must be positive"
-        )));
-    }
-    let base = base_overrides(&a.set, None, None);
-    let first = match a.seed {
-        Some(s) => s,
-        None => {
-            crate::config::load_config(&a.config, &base)?
-                .config
-                .run
-                .seed
-        }
-    };
-    let settings = OptimiseSettings {
+    let done = crate::design::optimise_to_dir(&OptimiseRequest {
+        config: a.config.clone(),
+        overrides: base_overrides(&a.set, None, None),
+        vary: a.vary.clone(),
+        target: a.target.clone(),
         photons: a.photons,
-        seeds: (0..a.seeds as u64).map(|k| first + k).collect(),
-        scan_points: 9,
-        tolerance,
-        max_refine: 4,
-    };
-    // The bar counts the photons of the scan, the golden steps and the refinement: an
-    // estimate (about 30 base runs per seed), so the ETA is approximate.
-    let bar = progress_bar(a.photons * 30 * a.seeds as u64, true);
-    let opt =
-        search_optimum(&a.config, &base, &vary, target, &settings, threads, &bar).map_err(|e| {
-            match e {
-                Error::Input(m) => Error::input(format!("--vary {}: {m}", a.vary)),
-                other => other,
-            }
-        })?;
-    bar.finish_and_clear();
-    let name = a
-        .config
-        .file_stem()
-        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(format!("{name}_optimise")));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
-    let text = serde_json::to_vec_pretty(&opt).map_err(|e| Error::runtime(e.to_string()))?;
-    crate::io::write_atomic(&out.join("optimum.json"), &text)?;
+        seeds: a.seeds,
+        seed: a.seed,
+        tolerance: a.tolerance,
+        engine: a.engine.into(),
+        threads,
+        out: a.out.clone(),
+        progress: true,
+    })?;
+    let opt = &done.optimum;
+    let vary = &opt.vary;
     for s in &opt.searches {
         eprintln!(
             "seed {}: {} = {:.5} ({} = {:.5}; {} runs, {} photons)",
@@ -125,6 +92,6 @@ pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
         f(t.and_then(|t| t.cct_k), 0),
         f(t.and_then(|t| t.ra), 1)
     );
-    eprintln!("written {}", out.join("optimum.json").display());
+    eprintln!("written {}", done.path.display());
     Ok(())
 }

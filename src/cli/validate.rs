@@ -1,7 +1,7 @@
 //! `fluoray validate [--photons N] [--json] [CASE...]`: run the canonical validation cases
 //! (all, or those named by file stem), print the table, exit non-zero if any check fails.
 
-use super::run::Engine;
+use super::flags::{threads_of, EngineFlag};
 use crate::error::Error;
 use crate::validate::{default_dir, run_suite, table};
 use clap::Args;
@@ -21,24 +21,20 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Engine: the pipelined wavefront (default) or the scalar one-photon reference.
-    #[arg(long, value_enum, default_value_t = Engine::Pipeline)]
-    pub engine: Engine,
+    #[arg(long, value_enum, default_value_t = EngineFlag::Pipeline)]
+    pub engine: EngineFlag,
     /// Directory of the cases (default: configs/validation).
     #[arg(long)]
     pub dir: Option<PathBuf>,
 }
 
 pub fn validate(a: &ValidateArgs) -> Result<(), Error> {
-    let threads = match a.threads {
-        Some(0) => return Err(Error::input("--threads 0: need at least one thread")),
-        Some(t) => t,
-        None => super::run::default_threads(),
-    };
+    let threads = threads_of(a.threads)?;
     if a.photons == Some(0) {
         return Err(Error::input("--photons 0: trace at least one photon"));
     }
     let dir = a.dir.clone().unwrap_or_else(default_dir);
-    let s = run_suite(&dir, &a.cases, a.photons, threads, a.engine)?;
+    let s = run_suite(&dir, &a.cases, a.photons, threads, a.engine.into())?;
     if a.json {
         println!(
             "{}",

@@ -9,13 +9,22 @@
 //! - [`target`]: what "white" means: d = 0, a CCT on the Planckian locus, or an xy point.
 //! - [`optimise`]: golden-section search with photon refinement and a confidence interval
 //!   over repeated seeds.
+//! - [`sweep_run`], [`optimise_run`]: each as one call that writes its output directory.
+//! - [`sweep_csv`], [`fig8`], [`fig7`]: the sweep's table and figures.
 
+pub mod fig7;
+pub mod fig8;
 pub mod optimise;
+pub mod optimise_run;
 pub mod point;
 pub mod range;
 pub mod sweep;
+pub mod sweep_csv;
+pub mod sweep_run;
 pub mod target;
 
+pub use optimise_run::{optimise_to_dir, OptimiseOutcome, OptimiseRequest};
 pub use point::DesignPoint;
 pub use range::{SweepRange, VaryRange};
+pub use sweep_run::{sweep, SweepOutcome, SweepRequest};
 pub use target::Target;

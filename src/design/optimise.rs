@@ -12,8 +12,9 @@
 
 use super::point::{design_point, DesignPoint};
 use super::range::VaryRange;
-use super::sweep::{prepare_one, trace_into};
+use super::sweep::{prepare_one, trace_value};
 use super::target::Target;
+use crate::engine::Engine;
 use crate::error::Error;
 use indicatif::ProgressBar;
 use serde::Serialize;
@@ -162,6 +163,7 @@ pub fn optimise(
     vary: &VaryRange,
     target: Target,
     settings: &OptimiseSettings,
+    engine: Engine,
     threads: usize,
     bar: &ProgressBar,
 ) -> Result<Optimum, Error> {
@@ -178,7 +180,7 @@ pub fn optimise(
             ov.push(format!("run.seed={seed}"));
             match prepare_one(config, &ov, &vary.key, v) {
                 Ok(p) => {
-                    let r = trace_into(&p.scene, threads, bar);
+                    let r = trace_value(&p.scene, engine, threads, bar);
                     let pt = design_point(v, &p.scene, &r, p.build_s);
                     target.objective(&pt).unwrap_or(f64::INFINITY)
                 }
@@ -224,7 +226,7 @@ pub fn optimise(
     ov.push(format!("run.seed={}", settings.seeds[0]));
     let p = prepare_one(config, &ov, &vary.key, mean)?;
     bar.set_message("at the optimum");
-    let r = trace_into(&p.scene, threads, bar);
+    let r = trace_value(&p.scene, engine, threads, bar);
     Ok(Optimum {
         vary: vary.clone(),
         target,

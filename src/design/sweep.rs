@@ -11,13 +11,14 @@
 use super::point::{design_point, map_image, DesignPoint, MapImage};
 use super::range::assignment;
 use crate::config::load_config;
+use crate::engine::{self, Engine, TraceOptions};
 use crate::error::Error;
-use crate::pipeline::{driver::batch_count, run_pipeline, RunResult};
+use crate::pipeline::RunResult;
 use crate::scene::{build_scene, Scene};
+use crate::tally::RunTally;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// A value with its validated scene.
@@ -82,16 +83,16 @@ pub fn progress_bar(photons: u64, show: bool) -> ProgressBar {
     b
 }
 
-/// Trace one scene on the pipeline engine, counting photons into `bar`.
-pub fn trace_into(scene: &Scene, threads: usize, bar: &ProgressBar) -> RunResult {
-    let stop = AtomicBool::new(false);
-    let n = batch_count(scene.run.photons, scene.run.batch_size);
-    run_pipeline(scene, threads, 0..n, &stop, &|p| bar.inc(p))
+/// Trace one scene on `engine`, counting photons into `bar`.
+pub fn trace_value(scene: &Scene, engine: Engine, threads: usize, bar: &ProgressBar) -> RunResult {
+    let mut inc = |p: u64, _: &RunTally| bar.inc(p);
+    engine::trace(scene, TraceOptions::new(engine, threads).on_batch(&mut inc))
 }
 
-/// Trace every prepared value in order; returns each point's figures and map.
+/// Trace every prepared value in order on `engine`; returns each point's figures and map.
 pub fn run_sweep(
     prepared: &[Prepared],
+    engine: Engine,
     threads: usize,
     bar: &ProgressBar,
 ) -> Vec<(DesignPoint, Option<MapImage>)> {
@@ -100,7 +101,7 @@ pub fn run_sweep(
         .enumerate()
         .map(|(i, p)| {
             bar.set_message(format!("value {}/{} = {}", i + 1, prepared.len(), p.value));
-            let r = trace_into(&p.scene, threads, bar);
+            let r = trace_value(&p.scene, engine, threads, bar);
             (
                 design_point(p.value, &p.scene, &r, p.build_s),
                 map_image(&p.scene, &r),

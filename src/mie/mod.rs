@@ -21,6 +21,7 @@ pub mod cache;
 pub mod distribution;
 pub mod grains;
 pub mod phase_table;
+pub mod report;
 pub mod sphere;
 
 pub use cache::grain_optics;

@@ -2,14 +2,12 @@
 //! error), the top-surface map as an sRGB PNG, and CSV spectra. Written atomically.
 
 pub mod csv;
-pub mod fig7;
-pub mod fig8;
 pub mod font;
+pub mod from_tally;
 pub mod lighting;
 pub mod map_image;
 pub mod profile;
 pub mod summary;
-pub mod sweep_csv;
 
 pub use summary::{summarise, Summary};
 

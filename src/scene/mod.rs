@@ -8,6 +8,7 @@ pub mod coefficients;
 pub mod entities;
 pub mod grains;
 pub mod hash;
+pub mod load;
 pub mod source;
 pub mod spectra;
 pub mod surface;
@@ -15,6 +16,7 @@ pub mod surface;
 pub mod test_support;
 
 pub use build::build_scene;
+pub use load::load;
 pub use source::{Source, SourceShape};
 pub use surface::OpaqueSurface;
 

@@ -10,5 +10,5 @@ pub fn scene_from_toml(text: &str) -> Scene {
     let configs = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
     let text = text.replace("@CONFIGS@", &configs.display().to_string());
     std::fs::write(&path, text).expect("write scene");
-    crate::cli::run::load_scene(&path, &[]).unwrap_or_else(|e| panic!("test scene: {e}"))
+    super::load(&path, &[]).unwrap_or_else(|e| panic!("test scene: {e}"))
 }

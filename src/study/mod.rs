@@ -12,10 +12,12 @@ pub mod chart;
 pub mod measure;
 pub mod method;
 pub mod reference;
+pub mod run;
 pub mod table;
 
 pub use measure::{errors, measure, Errors, Figures, Value};
 pub use method::{Method, Phase};
+pub use run::{run, StudyReport, StudyRequest};
 
 use crate::config::{load_config_text, Estimator};
 use crate::error::Error;

@@ -4,7 +4,7 @@
 //! on the same scene skips it and any change to the scene traces it afresh.
 
 use super::{Base, Figures, Method};
-use crate::cli::run::{trace, Engine};
+use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
@@ -53,7 +53,13 @@ pub fn load_or_run(
             ),
         }
     }
-    let r = trace(&scene, threads, Engine::Pipeline, true);
+    let bar = photon_bar(scene.run.photons, true);
+    let mut inc = |p: u64, _: &crate::tally::RunTally| bar.inc(p);
+    let r = engine::trace(
+        &scene,
+        TraceOptions::new(Engine::Pipeline, threads).on_batch(&mut inc),
+    );
+    bar.finish_and_clear();
     let figures = super::measure(&scene, &r, &base.config)?;
     let c = CachedReference {
         key: k,

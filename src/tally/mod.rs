@@ -9,6 +9,7 @@ pub mod file;
 pub mod fixed;
 mod fuzz;
 pub mod layout;
+pub mod merge;
 pub mod moments;
 
 pub use digest::tally_digest;

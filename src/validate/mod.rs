@@ -16,8 +16,8 @@ pub mod table;
 
 pub use check::Check;
 
-use crate::cli::run::{load_scene, trace, Engine};
 use crate::config::{load_config, Estimator};
+use crate::engine::{self, Engine, TraceOptions};
 use crate::error::Error;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -115,7 +115,7 @@ pub fn run_case(
     let scene_for = |e: Estimator| -> Result<crate::scene::Scene, Error> {
         let mut ov = base.clone();
         ov.push(format!("run.estimator=\"{}\"", label_long(e)));
-        load_scene(path, &ov)
+        crate::scene::load(path, &ov)
     };
     let mut checks = Vec::new();
     let mut traced = 0;
@@ -132,7 +132,7 @@ pub fn run_case(
                     .map_err(|(f, m)| Error::input(format!("{file}: {f}: {m}")))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let result = trace(&scene, threads, engine, false);
+        let result = engine::trace(&scene, TraceOptions::new(engine, threads));
         traced = scene.run.photons;
         for (name, x, q) in quantities {
             let m = measure::evaluate(&q, &result);
@@ -164,7 +164,7 @@ pub fn run_case(
         for e in [Estimator::Polychromatic, Estimator::Monochromatic] {
             if !runs.iter().any(|r| r.0 == e) {
                 let scene = scene_for(e)?;
-                let result = trace(&scene, threads, engine, false);
+                let result = engine::trace(&scene, TraceOptions::new(engine, threads));
                 traced = scene.run.photons;
                 runs.push((e, scene, result));
             }

@@ -1,11 +1,11 @@
 //! Helpers shared by the whole-run tests: scenes from TOML text, runs, figures with errors.
 #![allow(dead_code)]
 
-use fluoray::pipeline::{driver::batch_count, run_pipeline, RunResult};
+use fluoray::engine::{self, Engine, TraceOptions};
+use fluoray::pipeline::RunResult;
 use fluoray::scene::Scene;
 use fluoray::tally::layout::BLOCK_EMITTED;
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
 
 /// The repository's configs/ directory.
 pub fn configs() -> PathBuf {
@@ -20,19 +20,16 @@ pub fn scene_from_toml(text: &str, overrides: &[&str]) -> Result<Scene, fluoray:
     let text = text.replace("@CONFIGS@", &configs().display().to_string());
     std::fs::write(&path, text).unwrap();
     let ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    fluoray::cli::run::load_scene(&path, &ov)
+    fluoray::scene::load(&path, &ov)
 }
 
 pub fn led(overrides: &[&str]) -> Scene {
     let ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    fluoray::cli::run::load_scene(&configs().join("led_white.toml"), &ov)
-        .expect("LED config builds")
+    fluoray::scene::load(&configs().join("led_white.toml"), &ov).expect("LED config builds")
 }
 
 pub fn run(scene: &Scene, threads: usize) -> RunResult {
-    let stop = AtomicBool::new(false);
-    let n = batch_count(scene.run.photons, scene.run.batch_size);
-    run_pipeline(scene, threads, 0..n, &stop, &|_| {})
+    engine::trace(scene, TraceOptions::new(Engine::Pipeline, threads))
 }
 
 /// Power (W) and its standard error of a named figure.

@@ -3,10 +3,10 @@
 //! bottom row: all on one common scale (the brightest pixel of the whole sweep), so the loss
 //! of brightness with concentration shows.
 
-use super::font::{encode_rgb_png, ensure_font, FAMILY};
+use super::point::MapImage;
 use crate::colour::srgb8;
-use crate::design::point::MapImage;
 use crate::error::Error;
+use crate::report::font::{encode_rgb_png, ensure_font, FAMILY};
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -1,9 +1,9 @@
 //! fig8 (the paper's Fig. 8): linear R, G, B of the central zone (left axis) and the
 //! deviation from white d (eq. 7, right axis) against the swept value, as PNG and SVG.
 
-use super::font::{encode_rgb_png, ensure_font, FAMILY};
-use crate::design::DesignPoint;
+use super::DesignPoint;
 use crate::error::Error;
+use crate::report::font::{encode_rgb_png, ensure_font, FAMILY};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! sweep.csv: one row per swept value, the central zone's colour and the whole output's
 //! photometry, with plain header names (units in the names where they have one).
 
-use crate::design::DesignPoint;
+use super::DesignPoint;
 use crate::error::Error;
 use std::fmt::Write;
 use std::path::Path;

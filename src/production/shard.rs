@@ -1,4 +1,4 @@
-//! `--shard K/N`: which share of a run's batches this process traces. K may be `auto`, read
+//! Shards (`--shard K/N`): which share of a run's batches this process traces. K may be `auto`, read
 //! from the scheduler's index variable (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX for
 //! Kubernetes indexed jobs, or FLUORAY_SHARD_INDEX).
 

@@ -1,0 +1,111 @@
+//! `optimise` as one call: check the flags' values, search over seeds and write
+//! optimum.json into the output directory.
+
+use super::optimise::{optimise, OptimiseSettings, Optimum};
+use super::sweep::progress_bar;
+use super::{Target, VaryRange};
+use crate::engine::Engine;
+use crate::error::Error;
+use std::path::{Path, PathBuf};
+
+/// What to optimise and where optimum.json goes.
+#[derive(Clone, Debug)]
+pub struct OptimiseRequest {
+    /// Scene file (TOML).
+    pub config: PathBuf,
+    /// `KEY=VALUE` overrides of other scalars.
+    pub overrides: Vec<String>,
+    /// `KEY=FROM:TO`: the varied scalar and its interval.
+    pub vary: String,
+    /// `white`, `cct=K` or `xy=X,Y`.
+    pub target: String,
+    /// Base photon packets per evaluation.
+    pub photons: u64,
+    /// Independent searches (seeds `seed`, `seed + 1`, ...).
+    pub seeds: usize,
+    /// First seed; `None` is the config's `run.seed`.
+    pub seed: Option<u64>,
+    /// Bracket width at which a search stops; `None` is (TO - FROM) / 500.
+    pub tolerance: Option<f64>,
+    /// The engine.
+    pub engine: Engine,
+    /// Transport worker threads.
+    pub threads: usize,
+    /// Output directory; `None` is `out/<config stem>_optimise`.
+    pub out: Option<PathBuf>,
+    /// Show a progress bar on stderr (when it is a terminal).
+    pub progress: bool,
+}
+
+/// A finished optimisation.
+pub struct OptimiseOutcome {
+    /// The result, as written to optimum.json.
+    pub optimum: Optimum,
+    /// The file written.
+    pub path: PathBuf,
+}
+
+/// Run the optimisation `req` describes; both ends of the interval are built before
+/// anything is traced.
+pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> {
+    let vary = VaryRange::parse(&req.vary)?;
+    let target = Target::parse(&req.target)?;
+    if req.seeds == 0 || req.photons == 0 {
+        return Err(Error::input("--seeds and --photons must be at least 1"));
+    }
+    let tolerance = req.tolerance.unwrap_or((vary.to - vary.from) / 500.0);
+    if !(tolerance > 0.0) {
+        return Err(Error::input(format!(
+            "--tolerance {tolerance}: must be positive"
+        )));
+    }
+    let base = &req.overrides;
+    let first = match req.seed {
+        Some(s) => s,
+        None => {
+            crate::config::load_config(&req.config, base)?
+                .config
+                .run
+                .seed
+        }
+    };
+    let settings = OptimiseSettings {
+        photons: req.photons,
+        seeds: (0..req.seeds as u64).map(|k| first + k).collect(),
+        scan_points: 9,
+        tolerance,
+        max_refine: 4,
+    };
+    // The bar counts the photons of the scan, the golden steps and the refinement: an
+    // estimate (about 30 base runs per seed), so the ETA is approximate.
+    let bar = progress_bar(req.photons * 30 * req.seeds as u64, req.progress);
+    let opt = optimise(
+        &req.config,
+        base,
+        &vary,
+        target,
+        &settings,
+        req.engine,
+        req.threads,
+        &bar,
+    )
+    .map_err(|e| match e {
+        Error::Input(m) => Error::input(format!("--vary {}: {m}", req.vary)),
+        other => other,
+    })?;
+    bar.finish_and_clear();
+    let name = req
+        .config
+        .file_stem()
+        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let out = req
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{name}_optimise")));
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
+    let text = serde_json::to_vec_pretty(&opt).map_err(|e| Error::runtime(e.to_string()))?;
+    let path = out.join("optimum.json");
+    crate::io::write_atomic(&path, &text)?;
+    Ok(OptimiseOutcome { optimum: opt, path })
+}
