@@ -23,6 +23,7 @@
 pub mod cli;
 pub mod colour;
 pub mod config;
+pub mod constants;
 pub mod design;
 pub mod diagnostics;
 pub mod engine;

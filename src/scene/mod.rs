@@ -86,7 +86,7 @@ pub struct Scene {
 impl Scene {
     /// Fixed-point units of this run's tallies (from its power and photon count).
     pub fn fixed_scale(&self) -> crate::tally::FixedScale {
-        let max_rate = self.total_power_w * self.grid.hi_nm / crate::systems::HC_W_S_NM;
+        let max_rate = self.total_power_w * self.grid.hi_nm / crate::constants::HC_W_S_NM;
         crate::tally::FixedScale::for_run(self.total_power_w, self.run.photons, max_rate)
     }
 

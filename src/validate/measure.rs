@@ -4,9 +4,9 @@
 //! output, which is exact (not an estimate), so the ratio's error is the tally's error.
 
 use crate::config::ExpectConfig;
+use crate::constants::HC_W_S_NM;
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
-use crate::systems::HC_W_S_NM;
 use crate::tally::{Estimate, LedgerTerm, LEDGER_TERMS};
 
 /// Ledger terms in storage order (`LEDGER_TERMS` names them).
