@@ -1,19 +1,48 @@
 //! fluoray: forward spectral Monte Carlo of light in fluorescent, scattering media.
 //!
-//! The flow of one run (see `../shared/docs/architecture.md` in the project's notes):
+//! The library is the whole simulator; the `fluoray` binary (`cli`) only parses flags, calls
+//! one library function per command and prints. The layers, lowest first, and the flow of one
+//! run are in docs/architecture.md; the physics is in docs/model.md.
 //!
 //! ```text
-//! config (TOML) -> scene::build (validated, immutable: grid, media, geometry, detectors)
-//!   -> [emission] --chan--> [transport workers x N] --chan--> [detection, in batch order]
+//! config (TOML) -> scene::load (validated, immutable: grid, media, geometry, detectors)
+//!   -> engine::trace: [emission] --chan--> [transport workers x N] --chan--> [detection]
 //!        batch b, stream f(seed, b)   wavefront loop per batch:      bins exits into
 //!                                       transport (free flight)      tallies with
 //!                                       particle interaction         per-batch moments
-//!                                       interface refraction
+//!                                       interface refraction         (in batch order)
 //!                                       roulette, compaction
 //!   -> report (summary.json, PNG map, CSV spectra)
 //! ```
 //! Systems are plain functions over batch columns (`systems`); the driver that chains them
 //! is in `pipeline`; physics lives in `medium`, `optics`, `fluorescence`, `colour`.
+//!
+//! Entry points: [`scene::load()`], [`engine::trace()`], [`report::summarise`],
+//! [`production::run()`] (a run into an output directory, with checkpoints and shards),
+//! [`tally::merge::merge`], [`design::sweep()`], [`design::optimise_to_dir`], [`study::run()`],
+//! [`validate::run_suite`], [`engine::bench::bench`], [`mie::report::sphere_report`].
+//!
+//! # Example
+//!
+//! Trace the bundled white LED with 10 000 photons and read the colour of its central zone:
+//!
+//! ```
+//! use fluoray::engine::{self, Engine, TraceOptions};
+//! use std::path::Path;
+//!
+//! let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
+//! let scene = fluoray::scene::load(&config, &["run.photons=10000".to_string()])?;
+//! let result = engine::trace(&scene, TraceOptions::new(Engine::Pipeline, 2));
+//! assert_eq!(result.tally.photons, 10_000);
+//!
+//! let summary = fluoray::report::summarise(&scene, &result, &config);
+//! let central = summary.colour.central.expect("the LED config has a [colour] zone");
+//! let [x, y] = central.xy;
+//! assert!(x > 0.0 && y > 0.0 && x + y < 1.0);
+//! assert!(central.d.is_finite() && central.d_std_error > 0.0);
+//! println!("central zone: xy = ({x:.4}, {y:.4}), d = {:.4}", central.d);
+//! # Ok::<(), fluoray::Error>(())
+//! ```
 
 // `!(x > 0.0)` is how the checks reject NaN along with non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -1,5 +1,8 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
+// Doc comments here are clap's help text (`out/<config name>`), not rustdoc.
+#![allow(rustdoc::invalid_html_tags)]
+
 pub mod bench;
 pub mod flags;
 pub mod merge;

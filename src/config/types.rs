@@ -381,7 +381,7 @@ pub struct ParametricYield {
 #[serde(deny_unknown_fields)]
 pub struct SurfaceConfig {
     pub shape: SurfaceShape,
-    /// Centre of the rectangle or disc, mm; the surface lies in z = position_mm[2], facing +z.
+    /// Centre of the rectangle or disc, mm; the surface lies in z = `position_mm[2]`, facing +z.
     #[serde(default)]
     pub position_mm: [f64; 3],
     #[serde(default)]

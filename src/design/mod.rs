@@ -5,7 +5,7 @@
 //! Files, one concept each:
 //! - [`range`]: `KEY=FROM:TO:STEPS` and `KEY=FROM:TO`, checked before anything is traced.
 //! - [`point`]: one traced value and its figures ([`DesignPoint`]).
-//! - [`sweep`]: every value of a range, one progress bar, the same seed at each value.
+//! - [`mod@sweep`]: every value of a range, one progress bar, the same seed at each value.
 //! - [`target`]: what "white" means: d = 0, a CCT on the Planckian locus, or an xy point.
 //! - [`optimise`]: golden-section search with photon refinement and a confidence interval
 //!   over repeated seeds.

@@ -1,7 +1,7 @@
-//! Tracing a built scene: which engine ([`Engine`]) and the one entry point, [`trace`].
+//! Tracing a built scene: which engine ([`Engine`]) and the one entry point, [`trace()`].
 //!
 //! Every caller (`run`, sweeps, the optimiser, validation, the study, benches, tests) goes
-//! through [`trace`]; the engines themselves live in `pipeline` and are not called directly.
+//! through [`trace()`]; the engines themselves live in `pipeline` and are not called directly.
 
 pub mod bench;
 pub mod choice;

@@ -1,4 +1,4 @@
-//! The photon yield matrix Y[k][j]: photons emitted in bin j per photon absorbed in bin k
+//! The photon yield matrix `Y[k][j]`: photons emitted in bin j per photon absorbed in bin k
 //! (physics.md section 5). Built from a CSV excitation-emission matrix or from a parametric
 //! Ce:YAG-like model; checked for the Stokes rule and QY <= 1.
 
@@ -10,7 +10,7 @@ pub struct YieldMatrix {
     pub bins: usize,
     /// Y[k * bins + j], photons per photon.
     pub photon_yield: Vec<f64>,
-    /// Y[k][j] * lambda_k / lambda_j: emitted power in bin j per unit power absorbed in k.
+    /// `Y[k][j] * lambda_k / lambda_j`: emitted power in bin j per unit power absorbed in k.
     pub energy_yield: Vec<f64>,
     /// Row sums of `energy_yield`: re-emitted power per unit absorbed power in bin k.
     pub energy_total: Vec<f64>,
@@ -21,7 +21,7 @@ pub struct YieldMatrix {
 }
 
 impl YieldMatrix {
-    /// From Y[k][j] on the grid; errors name the violated rule.
+    /// From `Y[k][j]` on the grid; errors name the violated rule.
     pub fn new(
         grid: &SpectralGrid,
         photon_yield: Vec<f64>,

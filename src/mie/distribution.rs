@@ -12,8 +12,8 @@
 //!   binder: c = (w / rho_p) / (w / rho_p + (1 - w) / rho_b) (e.g. YAG 4.55 g/cm^3, silicone
 //!   about 1.1 g/cm^3).
 //!
-//! Number density N = c / <V> with <V> the number-mean grain volume, so that
-//! mu = N <C> = c <C> / <V> (independent scattering, physics.md section 5).
+//! Number density `N = c / <V>` with `<V>` the number-mean grain volume, so that
+//! `mu = N <C> = c <C> / <V>` (independent scattering, docs/model.md, Mie optics).
 
 use super::MieError;
 

@@ -7,7 +7,7 @@
 //! log-normal is averaged over size by `scatrs::ensemble` (adaptive Gauss-Kronrod panels in
 //! ln r, to relative tolerance [`SIZE_RTOL`] in the cross sections and g), with the phase
 //! function averaged as <C_sca p> / <C_sca>. The coefficients at volume fraction c are
-//! mu_s = c <C_sca> / <V>, mu_a = c <C_abs> / <V>.
+//! `mu_s = c <C_sca> / <V>`, `mu_a = c <C_abs> / <V>`.
 
 use super::distribution::SizeDistribution;
 use super::phase_table::{cos_grid_for, PhaseTableSet};
@@ -248,7 +248,7 @@ pub fn build(spec: &GrainSpec) -> Result<GrainOptics, MieError> {
     Ok(out)
 }
 
-/// Size nodes of the phase-function average of a log-normal (see [`lognormal_phase_rows`]).
+/// Size nodes of the phase-function average of a log-normal (see `lognormal_phase_rows`).
 pub const PHASE_SIZE_NODES: usize = 48;
 
 /// The size-averaged phase function <C_sca p> / <C_sca> of a log-normal at the cosines `cos`,

@@ -151,7 +151,7 @@ impl PhaseTableSet {
         self.mean_cos[k]
     }
 
-    /// The cell `j` (cos[j] <= c <= cos[j + 1]) and fraction `t` in it of the cosine `c`.
+    /// The cell `j` (`cos[j] <= c <= cos[j + 1]`) and fraction `t` in it of the cosine `c`.
     #[inline]
     pub fn locate(&self, c: f64) -> (usize, f64) {
         let n = self.cos.len();

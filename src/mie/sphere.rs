@@ -5,7 +5,7 @@
 //! relative index m = (n + ik) / n_host, k >= 0 absorbing (Bohren and Huffman's e^(-i omega t)
 //! convention; codes writing m = n - ik, such as Wiscombe's MIEV0, report conjugate
 //! amplitudes and the same efficiencies). Outputs: the efficiencies (cross sections over
-//! pi a^2), the asymmetry g = <cos theta>, the amplitudes S1, S2, and the unpolarised phase
+//! pi a^2), the asymmetry `g = <cos theta>`, the amplitudes S1, S2, and the unpolarised phase
 //! function per steradian p(cos theta) = (|S1|^2 + |S2|^2) / (2 pi x^2 Q_sca), which
 //! integrates to 1 over the sphere.
 //!
@@ -35,7 +35,7 @@ pub struct SphereOptics {
     pub q_abs: f64,
     /// Backscattering efficiency 4 |S1(180 deg)|^2 / x^2 (Bohren and Huffman's Q_b).
     pub q_back: f64,
-    /// Asymmetry parameter <cos theta> of the scattered light.
+    /// Asymmetry parameter `<cos theta>` of the scattered light.
     pub g: f64,
 }
 

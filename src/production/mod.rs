@@ -1,5 +1,5 @@
 //! A production run: trace a scene into an output directory, with checkpoints, resume and
-//! shards (`fluoray run` is flag parsing around [`run`]).
+//! shards (`fluoray run` is flag parsing around [`run()`]).
 //!
 //! Files written: `<name>.tally` (or `<name>.shard-K-of-N.tally`), and for a whole run
 //! `summary.json`, the map PNG and CSV spectra (a shard writes only its tally and a summary

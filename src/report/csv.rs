@@ -53,7 +53,7 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
     crate::io::write_atomic(path, s.as_bytes())
 }
 
-/// <map>.csv: per pixel centre (mm), power (W) and CIE XYZ.
+/// `<map>.csv`: per pixel centre (mm), power (W) and CIE XYZ.
 pub fn write_map(
     scene: &Scene,
     t: &RunTally,
@@ -93,7 +93,7 @@ pub fn write_map(
     crate::io::write_atomic(path, s.as_bytes())
 }
 
-/// <escape>.csv: per polar-angle bin, power (W), intensity (W/sr) and chromaticity.
+/// `<escape>.csv`: per polar-angle bin, power (W), intensity (W/sr) and chromaticity.
 pub fn write_angles(
     scene: &Scene,
     t: &RunTally,

@@ -52,7 +52,7 @@ impl FigureSet {
 pub struct FigureGroups {
     pub figures: usize,
     pub photons: Vec<u64>,
-    /// [group][figure][component]
+    /// `[group][figure][component]`
     pub values: Vec<i128>,
     /// Value of one integer step, W.
     pub unit: f64,
