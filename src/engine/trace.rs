@@ -2,7 +2,7 @@
 //! batches, a checkpoint to continue, a stop flag and a per-batch callback).
 
 use super::Engine;
-use crate::pipeline::{driver::batch_count, run_pipeline_from, run_scalar_from, RunResult};
+use crate::pipeline::{batch_count, run_pipeline_from, run_scalar_from, RunResult};
 use crate::scene::Scene;
 use crate::tally::RunTally;
 use std::ops::Range;

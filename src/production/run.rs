@@ -3,7 +3,7 @@
 use super::{header::tally_header, paths, resume::resume_point, shard, signals};
 use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
-use crate::pipeline::{driver::batch_count, RunResult};
+use crate::pipeline::{batch_count, RunResult};
 use crate::report::Summary;
 use crate::scene::Scene;
 use crate::tally::file::{TallyFile, TallyHeader};
