@@ -4,6 +4,7 @@
 
 use fluoray::design::sweep::{prepare, run_sweep};
 use fluoray::design::SweepRange;
+use fluoray::engine::Engine;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 use std::process::Command;
@@ -17,7 +18,7 @@ fn volume_fraction_sweep_has_an_interior_minimum_of_d_and_starts_blue() {
     let range = SweepRange::parse("cap.phosphor.volume_fraction=0:0.3:7").unwrap();
     let values = range.values();
     let prepared = prepare(&led(), &["run.photons=20000".into()], &range.key, &values).unwrap();
-    let points: Vec<_> = run_sweep(&prepared, 2, &ProgressBar::hidden())
+    let points: Vec<_> = run_sweep(&prepared, Engine::Pipeline, 2, &ProgressBar::hidden())
         .into_iter()
         .map(|p| p.0)
         .collect();

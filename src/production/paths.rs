@@ -23,3 +23,23 @@ pub fn summary_path(out: &Path, name: &str, shard: (u64, u64)) -> PathBuf {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_whole_run_and_a_shard_never_share_a_file() {
+        let out = Path::new("o");
+        assert_eq!(tally_path(out, "led", (0, 1)), out.join("led.tally"));
+        assert_eq!(summary_path(out, "led", (0, 1)), out.join("summary.json"));
+        assert_eq!(
+            tally_path(out, "led", (2, 4)),
+            out.join("led.shard-2-of-4.tally")
+        );
+        assert_eq!(
+            summary_path(out, "led", (2, 4)),
+            out.join("led.shard-2-of-4.summary.json")
+        );
+    }
+}
