@@ -14,7 +14,7 @@ use super::point::{design_point, DesignPoint};
 use super::range::VaryRange;
 use super::sweep::{prepare_one, trace_value};
 use super::target::Target;
-use crate::engine::Engine;
+use crate::engine::Workers;
 use crate::error::Error;
 use indicatif::ProgressBar;
 use serde::Serialize;
@@ -163,8 +163,7 @@ pub fn optimise(
     vary: &VaryRange,
     target: Target,
     settings: &OptimiseSettings,
-    engine: Engine,
-    threads: usize,
+    workers: Workers,
     bar: &ProgressBar,
 ) -> Result<Optimum, Error> {
     for v in [vary.from, vary.to] {
@@ -180,7 +179,7 @@ pub fn optimise(
             ov.push(format!("run.seed={seed}"));
             match prepare_one(config, &ov, &vary.key, v) {
                 Ok(p) => {
-                    let r = trace_value(&p.scene, engine, threads, bar);
+                    let r = trace_value(&p.scene, workers.engine, workers.threads, bar);
                     let pt = design_point(v, &p.scene, &r, p.build_s);
                     target.objective(&pt).unwrap_or(f64::INFINITY)
                 }
@@ -226,7 +225,7 @@ pub fn optimise(
     ov.push(format!("run.seed={}", settings.seeds[0]));
     let p = prepare_one(config, &ov, &vary.key, mean)?;
     bar.set_message("at the optimum");
-    let r = trace_value(&p.scene, engine, threads, bar);
+    let r = trace_value(&p.scene, workers.engine, workers.threads, bar);
     Ok(Optimum {
         vary: vary.clone(),
         target,

@@ -4,7 +4,7 @@
 use super::optimise::{optimise, OptimiseSettings, Optimum};
 use super::sweep::progress_bar;
 use super::{Target, VaryRange};
-use crate::engine::Engine;
+use crate::engine::{Engine, Workers};
 use crate::error::Error;
 use std::path::{Path, PathBuf};
 
@@ -85,8 +85,10 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
         &vary,
         target,
         &settings,
-        req.engine,
-        req.threads,
+        Workers {
+            engine: req.engine,
+            threads: req.threads,
+        },
         &bar,
     )
     .map_err(|e| match e {

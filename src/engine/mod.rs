@@ -9,4 +9,4 @@ pub mod progress;
 pub mod trace;
 
 pub use choice::Engine;
-pub use trace::{default_threads, trace, TraceOptions};
+pub use trace::{default_threads, trace, OnBatch, TraceOptions, Workers};

@@ -8,6 +8,9 @@ use crate::tally::RunTally;
 use std::ops::Range;
 use std::sync::atomic::AtomicBool;
 
+/// Called after each batch with its photons and the run tally so far.
+pub type OnBatch<'a> = &'a mut dyn FnMut(u64, &RunTally);
+
 /// How to trace a scene. `TraceOptions::new(engine, threads)` traces the whole run.
 pub struct TraceOptions<'a> {
     /// The engine.
@@ -21,7 +24,7 @@ pub struct TraceOptions<'a> {
     /// Set from elsewhere (a signal handler) to end the run at a batch boundary.
     pub stop: Option<&'a AtomicBool>,
     /// Called after each batch is tallied with its photons and the tally so far.
-    pub on_batch: Option<&'a mut dyn FnMut(u64, &RunTally)>,
+    pub on_batch: Option<OnBatch<'a>>,
 }
 
 impl<'a> TraceOptions<'a> {
@@ -38,7 +41,7 @@ impl<'a> TraceOptions<'a> {
     }
 
     /// The same, calling `f(photons, tally)` after each batch (a progress bar, checkpoints).
-    pub fn on_batch(mut self, f: &'a mut dyn FnMut(u64, &RunTally)) -> Self {
+    pub fn on_batch(mut self, f: OnBatch<'a>) -> Self {
         self.on_batch = Some(f);
         self
     }
@@ -63,6 +66,15 @@ pub fn trace(scene: &Scene, opts: TraceOptions<'_>) -> RunResult {
         Engine::Pipeline => run_pipeline_from(scene, t, batches, opts.resume, stop, on_batch),
         Engine::Scalar => run_scalar_from(scene, t, batches, opts.resume, stop, on_batch),
     }
+}
+
+/// Which engine on how many transport threads (for callers that trace many scenes alike).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Workers {
+    /// The engine.
+    pub engine: Engine,
+    /// Transport worker threads.
+    pub threads: usize,
 }
 
 /// All the cores this process may use (1 if that cannot be read).

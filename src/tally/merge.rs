@@ -5,7 +5,7 @@
 
 use super::file::TallyFile;
 use crate::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Tally files added into one.
 pub struct Merged {
@@ -51,7 +51,7 @@ pub fn merge(inputs: &[PathBuf]) -> Result<Merged, Error> {
 }
 
 /// Add `f` (read from `p`) into `m` (first read from `first`).
-fn add(m: &mut TallyFile, f: TallyFile, p: &PathBuf, first: &PathBuf) -> Result<(), Error> {
+fn add(m: &mut TallyFile, f: TallyFile, p: &Path, first: &Path) -> Result<(), Error> {
     let h = &f.header;
     if let Some(why) = m.header.incompatibility(h) {
         return Err(Error::input(format!(
