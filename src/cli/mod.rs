@@ -1,12 +1,15 @@
 //! Flags -> commands. Each subcommand parses its flags here and calls the library.
 
+// Doc comments here are clap's help text (`out/<config name>`), not rustdoc.
+#![allow(rustdoc::invalid_html_tags)]
+
 pub mod bench;
+pub mod flags;
 pub mod merge;
 pub mod mie;
 pub mod optimise;
 pub mod report;
 pub mod run;
-pub mod shard;
 pub mod study;
 pub mod sweep;
 pub mod validate;

@@ -8,6 +8,7 @@ pub mod coefficients;
 pub mod entities;
 pub mod grains;
 pub mod hash;
+pub mod load;
 pub mod source;
 pub mod spectra;
 pub mod surface;
@@ -15,6 +16,7 @@ pub mod surface;
 pub mod test_support;
 
 pub use build::build_scene;
+pub use load::load;
 pub use source::{Source, SourceShape};
 pub use surface::OpaqueSurface;
 
@@ -84,7 +86,7 @@ pub struct Scene {
 impl Scene {
     /// Fixed-point units of this run's tallies (from its power and photon count).
     pub fn fixed_scale(&self) -> crate::tally::FixedScale {
-        let max_rate = self.total_power_w * self.grid.hi_nm / crate::systems::HC_W_S_NM;
+        let max_rate = self.total_power_w * self.grid.hi_nm / crate::constants::HC_W_S_NM;
         crate::tally::FixedScale::for_run(self.total_power_w, self.run.photons, max_rate)
     }
 
