@@ -43,7 +43,7 @@ impl std::fmt::Display for Warning {
     }
 }
 
-/// Checks that need only the scene (and its resolved config).
+/// Checks that need only the scene (its tables and the facts its build recorded).
 pub fn scene_warnings(scene: &Scene) -> Vec<Warning> {
     let mut w = packing::check(scene);
     w.extend(lines::check(scene));
@@ -63,32 +63,4 @@ pub fn all(scene: &Scene, tally: &RunTally) -> Vec<Warning> {
     let mut w = scene_warnings(scene);
     w.extend(run_warnings(scene, tally));
     w
-}
-
-/// The resolved config as a TOML table (the scene keeps it as text).
-pub(crate) fn config_table(scene: &Scene) -> toml::Table {
-    toml::from_str(&scene.config_toml).unwrap_or_default()
-}
-
-/// `body.<name>.phosphor` tables of the resolved config, by body name.
-pub(crate) fn phosphors(table: &toml::Table) -> Vec<(String, toml::Table)> {
-    let Some(bodies) = table.get("body").and_then(|b| b.as_table()) else {
-        return Vec::new();
-    };
-    bodies
-        .iter()
-        .filter_map(|(name, b)| {
-            let p = b.get("phosphor")?.as_table()?;
-            Some((name.clone(), p.clone()))
-        })
-        .collect()
-}
-
-/// A TOML number as f64 (integers included).
-pub(crate) fn number(v: Option<&toml::Value>) -> Option<f64> {
-    match v? {
-        toml::Value::Float(f) => Some(*f),
-        toml::Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    }
 }

@@ -14,8 +14,8 @@
 //! fluoray has no dependent-scattering model, so the warning names the alternative that
 //! needs none: measured coefficients (`[body.*.scattering]`).
 
-use super::{config_table, number, phosphors, Warning};
-use crate::scene::Scene;
+use super::Warning;
+use crate::scene::{entities, Scene};
 
 /// Volume fraction above which independent scattering is doubtful.
 pub const DENSE_VOLUME_FRACTION: f64 = 0.3;
@@ -28,27 +28,13 @@ pub fn clearance_per_diameter(f: f64) -> f64 {
     0.905 / f.cbrt() - 1.0
 }
 
-/// The volume fraction of a phosphor table: `volume_fraction`, or `weight_fraction` with
-/// the grain and binder densities (the Mie branch's loading by weight).
-pub fn volume_fraction(p: &toml::Table) -> Option<f64> {
-    if let Some(f) = number(p.get("volume_fraction")) {
-        return Some(f);
-    }
-    let w = number(p.get("weight_fraction"))?;
-    let rho_p = number(p.get("density_g_per_cm3"))?;
-    let rho_b = number(p.get("binder_density_g_per_cm3"))?;
-    let vp = w / rho_p;
-    let vb = (1.0 - w) / rho_b;
-    Some(vp / (vp + vb))
-}
-
 pub fn check(scene: &Scene) -> Vec<Warning> {
-    let table = config_table(scene);
     let mut out = Vec::new();
-    for (body, p) in phosphors(&table) {
-        let Some(f) = volume_fraction(&p) else {
+    for (body, facts) in entities::medium_facts(&scene.entities) {
+        let Some(grains) = &facts.grains else {
             continue;
         };
+        let f = grains.volume_fraction;
         if f > DENSE_VOLUME_FRACTION {
             out.push(Warning::new(
                 "dense_packing",
@@ -64,15 +50,9 @@ pub fn check(scene: &Scene) -> Vec<Warning> {
                 )),
             ));
         }
-        let d_um = number(p.get("diameter_um")).or_else(|| number(p.get("d50_um")));
-        if let (Some(d_um), true) = (d_um, f > 0.0) {
-            let n_binder = table
-                .get("body")
-                .and_then(|b| b.get(&body))
-                .and_then(|b| number(b.get("refractive_index")))
-                .unwrap_or(1.0);
+        if let (Some(d_um), true) = (grains.diameter_um, f > 0.0) {
             // the longest wavelength in the binder gives the smallest c / lambda
-            let lambda_um = scene.grid.hi_nm * 1e-3 / n_binder;
+            let lambda_um = scene.grid.hi_nm * 1e-3 / facts.binder_refractive_index;
             let c_per_lambda = d_um / lambda_um * clearance_per_diameter(f);
             if c_per_lambda < MIN_CLEARANCE_PER_WAVELENGTH {
                 out.push(Warning::new(
@@ -97,15 +77,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn clearance_formula_and_weight_fraction() {
+    fn clearance_formula() {
         // f = 0.905^3 = 0.741: touching spheres, no clearance
         assert!(clearance_per_diameter(0.905f64.powi(3)).abs() < 1e-12);
         assert!(clearance_per_diameter(0.12) > 0.8);
-        let t: toml::Table = toml::from_str(
-            "weight_fraction = 0.5\ndensity_g_per_cm3 = 4.0\nbinder_density_g_per_cm3 = 1.0",
-        )
-        .unwrap();
-        // 0.5/4 : 0.5/1 -> 0.2
-        assert!((volume_fraction(&t).unwrap() - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reads_the_volume_fraction_the_build_derived() {
+        // 0.5 by weight, grains 4 g/cm^3 in a 1 g/cm^3 binder: 0.5/4 : 0.5/1 -> 0.2
+        let scene = crate::scene::test_support::scene_from_toml(
+            "[source.b]\nkind = \"point\"\nposition_mm = [0.0, 0.0, -1.0]\npower_w = 1.0\n\
+             spectrum = { gaussian = { peak_nm = 450.0, fwhm_nm = 20.0 } }\n\
+             [body.s]\nshape = \"slab\"\nz_min_mm = 0.0\nz_max_mm = 1.0\nrefractive_index = 1.5\n\
+             [body.s.phosphor]\ndiameter_um = 15\nrefractive_index = 1.8\ng = 0.8\n\
+             weight_fraction = 0.5\ndensity_g_per_cm3 = 4.0\nbinder_density_g_per_cm3 = 1.0\n\
+             optics = \"geometric\"\n",
+        );
+        let facts = entities::medium_facts(&scene.entities);
+        let grains = facts[0].1.grains.as_ref().unwrap();
+        assert!((grains.volume_fraction - 0.2).abs() < 1e-12);
+        assert_eq!(grains.diameter_um, Some(15.0));
+        assert_eq!(facts[0].1.binder_refractive_index, 1.5);
+        assert!(check(&scene).is_empty());
     }
 }

@@ -3,7 +3,8 @@
 //! or k: alpha = 4 pi k / lambda), and the optics model (geometric large-sphere limit, or
 //! Mie per bin with tables or Henyey-Greenstein). Every refusal names its dotted field.
 
-use super::build::{fail, index, resolve, Fail, MAX_VOLUME_FRACTION};
+use super::field::{fail, refractive_index, required, FieldError, MAX_VOLUME_FRACTION};
+use super::spectra::per_bin;
 use crate::config::{ParticleOptics, ParticlesConfig, PhaseChoice, SizeDistributionKind};
 use crate::medium::{particles, HenyeyGreenstein, PhaseModel};
 use crate::mie::{self, GrainSpec, SizeDistribution};
@@ -16,6 +17,9 @@ pub struct GrainCoefficients {
     pub mu_s_per_mm: Vec<f64>,
     pub mu_a_per_mm: Vec<f64>,
     pub phase: PhaseModel,
+    /// The grains' volume fraction (given, or converted from the weight fraction).
+    pub volume_fraction: f64,
+    pub particle_refractive_index: f64,
     /// The Mie optics behind them (shared with the process-wide cache), if optics = "mie".
     pub mie: Option<std::sync::Arc<mie::GrainOptics>>,
 }
@@ -27,8 +31,8 @@ pub fn grain_coefficients(
     n_binder: f64,
     grid: &SpectralGrid,
     dir: &Path,
-) -> Result<GrainCoefficients, Fail> {
-    let n_particle = index(&format!("{q}.refractive_index"), ph.refractive_index)?;
+) -> Result<GrainCoefficients, FieldError> {
+    let n_particle = refractive_index(&format!("{q}.refractive_index"), ph.refractive_index)?;
     let vf = volume_fraction(q, ph)?;
     let dist = size_distribution(q, ph)?;
     let lambda_nm = grid.centres_nm();
@@ -50,13 +54,13 @@ pub fn grain_coefficients(
                      phase = \"hg\"",
                 );
             }
-            let g = ph.g.ok_or((
-                format!("{q}.g"),
+            let g = required(
+                &format!("{q}.g"),
+                ph.g,
                 "missing: geometric optics needs the Henyey-Greenstein asymmetry g (or use \
-                 optics = \"mie\", which computes it)"
-                    .to_string(),
-            ))?;
-            let hg = HenyeyGreenstein::new(g).map_err(|e| (format!("{q}.g"), e))?;
+                 optics = \"mie\", which computes it)",
+            )?;
+            let hg = HenyeyGreenstein::new(g).map_err(FieldError::at(format!("{q}.g")))?;
             let radius_mm = diameter_um / 2000.0;
             let (mut mu_s, mut mu_a) = (vec![0.0; nb], vec![0.0; nb]);
             for k in 0..nb {
@@ -66,6 +70,8 @@ pub fn grain_coefficients(
                 mu_s_per_mm: mu_s,
                 mu_a_per_mm: mu_a,
                 phase: PhaseModel::Hg(hg),
+                volume_fraction: vf,
+                particle_refractive_index: n_particle,
                 mie: None,
             })
         }
@@ -86,7 +92,7 @@ pub fn grain_coefficients(
                 lambda_nm,
                 phase_tables: phase == PhaseChoice::Table,
             };
-            let optics = mie::grain_optics(&spec).map_err(|e| (q.to_string(), e.0))?;
+            let optics = mie::grain_optics(&spec).map_err(|e| FieldError::new(q, e.0))?;
             let (mu_s, mu_a) = optics.coefficients_per_mm(vf);
             let model = match phase {
                 PhaseChoice::Table => {
@@ -96,7 +102,7 @@ pub fn grain_coefficients(
                 // the LED's grid), or one g for all bins where the config gives it
                 PhaseChoice::Hg => match ph.g {
                     Some(g) => {
-                        PhaseModel::Hg(HenyeyGreenstein::new(g).map_err(|e| (format!("{q}.g"), e))?)
+                        PhaseModel::Hg(HenyeyGreenstein::new(g).map_err(FieldError::at(format!("{q}.g")))?)
                     }
                     None => PhaseModel::HgPerBin(std::sync::Arc::new(
                         optics
@@ -104,7 +110,7 @@ pub fn grain_coefficients(
                             .iter()
                             .map(|&g| HenyeyGreenstein::new(g))
                             .collect::<Result<_, _>>()
-                            .map_err(|e| (q.to_string(), e))?,
+                            .map_err(FieldError::at(q))?,
                     )),
                 },
             };
@@ -112,6 +118,8 @@ pub fn grain_coefficients(
                 mu_s_per_mm: mu_s,
                 mu_a_per_mm: mu_a,
                 phase: model,
+                volume_fraction: vf,
+                particle_refractive_index: n_particle,
                 mie: Some(optics),
             })
         }
@@ -129,7 +137,7 @@ pub fn scattering_weighted_g(g: &[f64], c_sca: &[f64]) -> f64 {
     }
 }
 
-fn volume_fraction(q: &str, ph: &ParticlesConfig) -> Result<f64, Fail> {
+fn volume_fraction(q: &str, ph: &ParticlesConfig) -> Result<f64, FieldError> {
     let vf = match (ph.volume_fraction, ph.weight_fraction) {
         (Some(v), None) => {
             for (name, v) in [
@@ -148,17 +156,17 @@ fn volume_fraction(q: &str, ph: &ParticlesConfig) -> Result<f64, Fail> {
         }
         (None, Some(w)) => {
             let need = |name: &str, v: Option<f64>| {
-                v.ok_or((
-                    format!("{q}.{name}"),
+                required(
+                    &format!("{q}.{name}"),
+                    v,
                     "missing: weight_fraction needs the densities of grain and binder \
-                     (density_g_per_cm3, binder_density_g_per_cm3; e.g. YAG 4.55, silicone 1.1)"
-                        .to_string(),
-                ))
+                     (density_g_per_cm3, binder_density_g_per_cm3; e.g. YAG 4.55, silicone 1.1)",
+                )
             };
             let rho_p = need("density_g_per_cm3", ph.density_g_per_cm3)?;
             let rho_b = need("binder_density_g_per_cm3", ph.binder_density_g_per_cm3)?;
             mie::volume_fraction_from_weight(w, rho_p, rho_b)
-                .map_err(|e| (format!("{q}.weight_fraction"), e.0))?
+                .map_err(|e| FieldError::new(format!("{q}.weight_fraction"), e.0))?
         }
         (Some(_), Some(_)) => {
             return fail(
@@ -185,14 +193,14 @@ fn volume_fraction(q: &str, ph: &ParticlesConfig) -> Result<f64, Fail> {
     Ok(vf)
 }
 
-fn size_distribution(q: &str, ph: &ParticlesConfig) -> Result<SizeDistribution, Fail> {
+fn size_distribution(q: &str, ph: &ParticlesConfig) -> Result<SizeDistribution, FieldError> {
     let lognormal_fields = ph.geometric_std.is_some() || ph.d50_um.is_some() || ph.span.is_some();
     let kind = ph.size_distribution.unwrap_or(if lognormal_fields {
         SizeDistributionKind::Lognormal
     } else {
         SizeDistributionKind::Monodisperse
     });
-    let err = |field: &'static str| move |e: mie::MieError| (format!("{q}.{field}"), e.0);
+    let err = |field: &'static str| move |e: mie::MieError| FieldError::new(format!("{q}.{field}"), e.0);
     match kind {
         SizeDistributionKind::Monodisperse => {
             if lognormal_fields {
@@ -202,10 +210,11 @@ fn size_distribution(q: &str, ph: &ParticlesConfig) -> Result<SizeDistribution, 
                      set size_distribution = \"lognormal\" or remove them",
                 );
             }
-            let d = ph.diameter_um.ok_or((
-                format!("{q}.diameter_um"),
-                "missing: the grain diameter, um".to_string(),
-            ))?;
+            let d = required(
+                &format!("{q}.diameter_um"),
+                ph.diameter_um,
+                "missing: the grain diameter, um",
+            )?;
             SizeDistribution::monodisperse(d).map_err(err("diameter_um"))
         }
         SizeDistributionKind::Lognormal => match (
@@ -236,11 +245,8 @@ fn absorption(
     grid: &SpectralGrid,
     lambda_nm: &[f64],
     dir: &Path,
-) -> Result<(Vec<f64>, Vec<f64>), Fail> {
-    let per_bin = |name: &str, s| -> Result<Vec<f64>, Fail> {
-        let f = format!("{q}.{name}");
-        resolve(&f, s, dir)?.bin_average(grid).map_err(|e| (f, e))
-    };
+) -> Result<(Vec<f64>, Vec<f64>), FieldError> {
+    let per_bin = |name: &str, s| per_bin(&format!("{q}.{name}"), s, grid, dir);
     // alpha = 4 pi k / lambda with lambda in mm
     let to_k = |alpha: f64, l_nm: f64| alpha * l_nm * 1e-6 / (4.0 * PI);
     match (&ph.absorption_per_mm, &ph.extinction_index) {
@@ -296,7 +302,7 @@ mod tests {
             .unwrap()
     }
 
-    fn cap_grains(c: &LoadedConfig) -> Result<GrainCoefficients, Fail> {
+    fn cap_grains(c: &LoadedConfig) -> Result<GrainCoefficients, FieldError> {
         let b = &c.config.body["cap"];
         let scene = build_scene(c).unwrap();
         grain_coefficients(

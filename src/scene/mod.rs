@@ -1,16 +1,20 @@
 //! The validated, derived, immutable scene: spectral grid, media tables per region,
 //! geometry, sources, detectors. Built once from the config (`build`) and shared read-only
-//! by every stage. Scene objects are also hecs entities (`entities`), which is how the
-//! build step queries and cross-checks them.
+//! by every stage. The scene's objects are entities of one `hecs::World` (`entities`): the
+//! build spawns and cross-checks them there, reads the stages' flat tables out of it, and the
+//! diagnostics query it for the facts the build recorded (`facts`).
 
 pub mod build;
 pub mod coefficients;
 pub mod entities;
+pub mod facts;
+pub mod field;
 pub mod grains;
 pub mod hash;
 pub mod source;
 pub mod spectra;
 pub mod surface;
+pub mod yields;
 #[cfg(test)]
 pub mod test_support;
 
@@ -77,7 +81,9 @@ pub struct Scene {
     /// Bin-averaged CIE 1931 2-degree colour-matching functions on the grid.
     pub cmf: BinnedCmf,
     pub colour: Option<ColourZone>,
-    /// Scene objects as entities (names, shapes, roles), for queries outside the hot path.
+    /// The scene's objects as entities (the source of truth the tables above are read from):
+    /// names, bodies with their media and medium facts, surfaces, sources with their facts,
+    /// detectors. Queried outside the hot path (`entities`).
     pub entities: hecs::World,
 }
 

@@ -2,9 +2,50 @@
 //! grid: densities (source spectra) as bin integrals, coefficients (absorption,
 //! reflectance) as bin averages.
 
+use super::field::FieldError;
 use crate::config::{GaussianBand, SpectrumConfig};
 use crate::spectrum::{bin_averages, bin_integrals, SpectralGrid, Tabulated};
 use std::path::Path;
+
+/// Resolve the spectrum at dotted path `field`, refusing that field.
+pub fn resolve(field: &str, s: &SpectrumConfig, dir: &Path) -> Result<SpectralFn, FieldError> {
+    SpectralFn::resolve(s, dir).map_err(FieldError::at(field))
+}
+
+/// The bin averages of the spectrum at dotted path `field` (a coefficient per bin).
+pub fn per_bin(
+    field: &str,
+    s: &SpectrumConfig,
+    grid: &SpectralGrid,
+    dir: &Path,
+) -> Result<Vec<f64>, FieldError> {
+    resolve(field, s, dir)?
+        .bin_average(grid)
+        .map_err(FieldError::at(field))
+}
+
+/// Full width at half maximum of a tabulated (piecewise-linear) spectrum, nm; the distance
+/// to the table's end where the line does not fall to half there.
+pub fn fwhm_nm(nm: &[f64], value: &[f64]) -> Option<f64> {
+    let (peak_i, &peak) = value.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
+    if !(peak > 0.0) {
+        return None;
+    }
+    let half = peak / 2.0;
+    let cross = |i: usize, j: usize| {
+        // value[i] >= half > value[j]: linear interpolation between the two points
+        let t = (value[i] - half) / (value[i] - value[j]);
+        nm[i] + t * (nm[j] - nm[i])
+    };
+    let left = (0..peak_i)
+        .rev()
+        .find(|&j| value[j] < half)
+        .map_or(nm[0], |j| cross(j + 1, j));
+    let right = (peak_i + 1..value.len())
+        .find(|&j| value[j] < half)
+        .map_or(nm[nm.len() - 1], |j| cross(j - 1, j));
+    Some(right - left)
+}
 
 #[derive(Clone, Debug)]
 pub enum SpectralFn {
@@ -90,6 +131,15 @@ impl SpectralFn {
         }
     }
 
+    /// FWHM of the line, nm; None for a constant (no line).
+    pub fn line_fwhm_nm(&self) -> Option<f64> {
+        match self {
+            SpectralFn::Constant(_) => None,
+            SpectralFn::Gaussian(g) => Some(g.fwhm_nm),
+            SpectralFn::Table(t) => fwhm_nm(&t.nm, &t.value),
+        }
+    }
+
     pub fn max_value(&self) -> f64 {
         match self {
             SpectralFn::Constant(c) => *c,
@@ -102,6 +152,20 @@ impl SpectralFn {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fwhm_of_a_sampled_gaussian() {
+        let nm: Vec<f64> = (0..=400).map(|i| 400.0 + i as f64 * 0.5).collect();
+        let s = 20.0 / (8.0 * std::f64::consts::LN_2).sqrt();
+        let v: Vec<f64> = nm
+            .iter()
+            .map(|x| (-0.5 * ((x - 500.0) / s).powi(2)).exp())
+            .collect();
+        assert!((fwhm_nm(&nm, &v).unwrap() - 20.0).abs() < 0.01);
+        // a triangle 0-1-0 on 0, 10, 20 nm: half maximum at 5 and 15
+        assert!((fwhm_nm(&[0.0, 10.0, 20.0], &[0.0, 1.0, 0.0]).unwrap() - 10.0).abs() < 1e-12);
+        assert_eq!(fwhm_nm(&[0.0, 1.0], &[0.0, 0.0]), None);
+    }
 
     #[test]
     fn gaussian_power_is_its_area() {

@@ -1,0 +1,143 @@
+//! `[detector.*]` -> detector entities (checked against the bodies they name), and the
+//! figures every run reports: escaped, escaped_direct, emitted, and each detector's.
+
+use super::super::entities::{Name, Order};
+use super::super::field::{fail, required, FieldError};
+use super::super::Body;
+use crate::config::{Config, DetectorConfig, DetectorKind, FaceName};
+use crate::geometry::Shape;
+use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
+
+/// Spawn one entity per detector; `bodies` is the built bodies table.
+pub fn spawn(world: &mut hecs::World, c: &Config, bodies: &[Body]) -> Result<(), FieldError> {
+    for (i, (name, d)) in c.detector.iter().enumerate() {
+        let spec = detector(&format!("detector.{name}"), d, bodies)?;
+        world.spawn((Name::new("detector", name), Order(i), spec));
+    }
+    Ok(())
+}
+
+/// The figures of a layout: the three scene-wide blocks, each detector, each escape-angle
+/// bin, and the direct and diffuse halves of escape hemispheres.
+pub fn figures(layout: &TallyLayout) -> FigureSet {
+    let mut figures = FigureSet::new(layout.blocks);
+    figures.add("escaped", std::iter::once(BLOCK_ESCAPED));
+    figures.add("escaped_direct", std::iter::once(BLOCK_ESCAPED_DIRECT));
+    figures.add("emitted", std::iter::once(BLOCK_EMITTED));
+    for d in &layout.detectors {
+        figures.add(&d.name, d.first_block..d.first_block + d.blocks);
+        if let DetectorSpec::EscapeAngle { bins } = d.spec {
+            for a in 0..bins {
+                figures.add(
+                    &format!("{}[{a}]", d.name),
+                    std::iter::once(d.first_block + a),
+                );
+            }
+        }
+        if let DetectorSpec::EscapeHemisphere { .. } = d.spec {
+            figures.add(
+                &format!("{}.direct", d.name),
+                std::iter::once(d.first_block),
+            );
+            figures.add(
+                &format!("{}.diffuse", d.name),
+                std::iter::once(d.first_block + 1),
+            );
+        }
+    }
+    figures
+}
+
+/// The body a surface detector names, with its index.
+fn body_of<'a>(
+    p: &str,
+    d: &DetectorConfig,
+    bodies: &'a [Body],
+) -> Result<(u16, &'a Body), FieldError> {
+    let f = format!("{p}.body");
+    let name = required(&f, d.body.as_ref(), "surface detectors name a body")?;
+    bodies
+        .iter()
+        .enumerate()
+        .find(|(_, b)| &b.name == name)
+        .map(|(i, b)| (i as u16, b))
+        .ok_or_else(|| FieldError::new(f, format!("= '{name}': no such body")))
+}
+
+fn face_of(p: &str, d: &DetectorConfig, b: &Body) -> Result<FaceName, FieldError> {
+    let f = format!("{p}.face");
+    let face = required(
+        &f,
+        d.face,
+        "surface detectors name a face: top, bottom or side",
+    )?;
+    if face == FaceName::Side && matches!(b.shape, Shape::Slab { .. }) {
+        return fail(f, "a slab has no side face");
+    }
+    Ok(face)
+}
+
+fn surface_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
+    let (bi, b) = body_of(p, d, bodies)?;
+    let face = face_of(p, d, b)?;
+    if face == FaceName::Side {
+        return fail(format!("{p}.face"), "a map covers a top or bottom face");
+    }
+    let (lo, hi) = b.shape.bounds();
+    if !(lo.x.is_finite() && hi.x.is_finite()) {
+        return fail(
+            format!("{p}.body"),
+            "a slab is infinite: map a box or cylinder",
+        );
+    }
+    let nx = d.nx.unwrap_or(64);
+    let ny = d.ny.unwrap_or(nx);
+    if !(1..=4096).contains(&nx) || !(1..=4096).contains(&ny) {
+        return fail(
+            format!("{p}.nx"),
+            format!("= {nx} x {ny}: map sides must be in 1..=4096"),
+        );
+    }
+    Ok(DetectorSpec::SurfaceMap {
+        body: bi,
+        face,
+        nx,
+        ny,
+        x0: lo.x,
+        x1: hi.x,
+        y0: lo.y,
+        y1: hi.y,
+    })
+}
+
+fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
+    Ok(match d.kind {
+        DetectorKind::SurfaceMap => surface_map(p, d, bodies)?,
+        DetectorKind::SurfaceSpectrum => {
+            let (bi, b) = body_of(p, d, bodies)?;
+            DetectorSpec::SurfaceSpectrum {
+                body: bi,
+                face: face_of(p, d, b)?,
+            }
+        }
+        DetectorKind::EscapeAngle => {
+            let bins = d.bins.unwrap_or(18);
+            if !(1..=3600).contains(&bins) {
+                return fail(
+                    format!("{p}.bins"),
+                    format!("= {bins}: must be in 1..=3600"),
+                );
+            }
+            DetectorSpec::EscapeAngle { bins }
+        }
+        DetectorKind::EscapeHemisphere => {
+            let hemisphere = required(
+                &format!("{p}.hemisphere"),
+                d.hemisphere,
+                "an escape_hemisphere detector names its hemisphere: up or down",
+            )?;
+            DetectorSpec::EscapeHemisphere { hemisphere }
+        }
+    })
+}

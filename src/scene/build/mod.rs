@@ -1,0 +1,136 @@
+//! Config -> Scene: every check that can be made before tracing is made here, and every
+//! error names the file, the field (dotted path), the value and the reason. The build runs
+//! room by room (grid, bodies, surfaces, sources, detectors, colour zone), each spawning its
+//! objects into the scene's `hecs::World`; the tables the tracing stages index are then
+//! read out of that world (`entities::Tables`).
+
+mod bodies;
+mod colour;
+mod detectors;
+mod grid;
+mod sources;
+mod surfaces;
+
+pub use super::field::MAX_VOLUME_FRACTION;
+
+use super::entities::{self, Tables};
+use super::field::{fail, refractive_index, FieldError};
+use super::{RunSettings, Scene};
+use crate::colour::BinnedCmf;
+use crate::config::{LoadedConfig, RunConfig};
+use crate::error::Error;
+use crate::tally::TallyLayout;
+
+/// Build the scene, or refuse with an input error.
+pub fn build_scene(loaded: &LoadedConfig) -> Result<Scene, Error> {
+    let file = loaded.path.display().to_string();
+    build(loaded).map_err(|FieldError { field, message }| {
+        Error::input(if field.is_empty() {
+            format!("{file}: {message}")
+        } else {
+            format!("{file}: {field}: {message}")
+        })
+    })
+}
+
+fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
+    let c = &loaded.config;
+    let dir = loaded.dir.as_path();
+    let run = run_settings(&c.run)?;
+    refractive_index("world.refractive_index", c.world.refractive_index)?;
+
+    // Spectra first: the grid is derived from the sources and the fluorescence.
+    let source_fns = sources::spectra(c, dir)?;
+    let source_range = grid::source_range_nm(c, &source_fns)?;
+    let yields = bodies::yield_inputs(c, dir)?;
+    let range = grid::light_range_nm(source_range, &yields);
+    let grid = grid::grid(c.grid.as_ref(), range)?;
+    let cmf = BinnedCmf::new(&grid.edges_nm());
+
+    let mut world = hecs::World::new();
+    bodies::spawn(&mut world, c, &yields, &grid, dir)?;
+    surfaces::spawn(&mut world, c, &grid, dir)?;
+    sources::spawn(&mut world, c, &source_fns, &grid, &cmf)?;
+    entities::place_sources(&mut world).map_err(FieldError::at(""))?;
+    let Tables {
+        media,
+        bodies,
+        surfaces,
+        sources,
+    } = Tables::from_world(&world);
+    detectors::spawn(&mut world, c, &bodies)?;
+
+    let total_power_w: f64 = sources.iter().map(|s| s.power_w).sum();
+    let mut acc = 0.0;
+    let source_cdf = sources
+        .iter()
+        .map(|s| {
+            acc += s.power_w / total_power_w;
+            acc
+        })
+        .collect();
+    let layout = TallyLayout::new(grid.bins, entities::detector_specs(&world));
+    let mut figures = detectors::figures(&layout);
+    let colour = c
+        .colour
+        .as_ref()
+        .map(|cz| colour::zone(cz, &layout, &mut figures))
+        .transpose()?;
+
+    Ok(Scene {
+        name: loaded.name.clone(),
+        config_toml: loaded.resolved_toml.clone(),
+        config_dir: loaded.dir.clone(),
+        description: c.description.clone(),
+        lambda_nm: grid.centres_nm(),
+        grid,
+        run,
+        media,
+        bodies,
+        surfaces,
+        sources,
+        source_cdf,
+        total_power_w,
+        layout,
+        figures,
+        cmf,
+        colour,
+        entities: world,
+    })
+}
+
+fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
+    if r.photons == 0 {
+        return fail("run.photons", "= 0: trace at least one photon");
+    }
+    if r.batch_size == 0 || r.batch_size > 1 << 20 {
+        return fail(
+            "run.batch_size",
+            format!("= {}: must be in 1..=1048576", r.batch_size),
+        );
+    }
+    if !(r.roulette_weight >= 0.0 && r.roulette_weight < 1.0) {
+        return fail(
+            "run.roulette_weight",
+            format!("= {}: must be in [0, 1)", r.roulette_weight),
+        );
+    }
+    if !(r.roulette_survival > 0.0 && r.roulette_survival <= 1.0) {
+        return fail(
+            "run.roulette_survival",
+            format!("= {}: must be in (0, 1]", r.roulette_survival),
+        );
+    }
+    if r.max_bounces == 0 {
+        return fail("run.max_bounces", "= 0: must be at least 1");
+    }
+    Ok(RunSettings {
+        photons: r.photons,
+        seed: r.seed,
+        estimator: r.estimator,
+        max_bounces: r.max_bounces,
+        roulette_weight: r.roulette_weight,
+        roulette_survival: r.roulette_survival,
+        batch_size: r.batch_size,
+    })
+}

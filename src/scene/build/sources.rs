@@ -1,0 +1,149 @@
+//! `[source.*]` -> source entities: shape, spectrum on the grid (power fractions and their
+//! cumulative sum), power (given in W or from a luminous flux), and the line width the
+//! diagnostics judge.
+
+use super::super::entities::{Name, Order};
+use super::super::facts::SourceFacts;
+use super::super::field::{fail, finite3, positive, required, FieldError};
+use super::super::spectra::{resolve, SpectralFn};
+use super::super::{Source, SourceShape};
+use crate::colour::BinnedCmf;
+use crate::config::{Config, SourceConfig, SourceKind};
+use crate::spectrum::SpectralGrid;
+use glam::DVec3;
+use std::path::Path;
+
+/// Every source's spectrum as a function of wavelength (needed before the grid exists).
+pub fn spectra(c: &Config, dir: &Path) -> Result<Vec<(String, SpectralFn)>, FieldError> {
+    if c.source.is_empty() {
+        return fail("source", "the scene has no source");
+    }
+    c.source
+        .iter()
+        .map(|(name, s)| {
+            let f = resolve(&format!("source.{name}.spectrum"), &s.spectrum, dir)?;
+            Ok((name.clone(), f))
+        })
+        .collect()
+}
+
+/// Spawn one entity per source (starting region still unset: `entities::place_sources`).
+pub fn spawn(
+    world: &mut hecs::World,
+    c: &Config,
+    spectra: &[(String, SpectralFn)],
+    grid: &SpectralGrid,
+    cmf: &BinnedCmf,
+) -> Result<(), FieldError> {
+    for (i, ((name, s), (_, f))) in c.source.iter().zip(spectra).enumerate() {
+        let p = format!("source.{name}");
+        let shape = shape(&p, s)?;
+        let spectrum = spectrum_on_grid(&p, f, grid)?;
+        let power_w = power_w(&p, s, &spectrum, cmf)?;
+        let mut acc = 0.0;
+        let spectrum_cdf = spectrum
+            .iter()
+            .map(|x| {
+                acc += x;
+                acc
+            })
+            .collect();
+        let source = Source {
+            name: name.clone(),
+            shape,
+            power_w,
+            spectrum,
+            spectrum_cdf,
+            region: 0,
+        };
+        let facts = SourceFacts {
+            line_fwhm_nm: f.line_fwhm_nm(),
+        };
+        world.spawn((Name::new("source", name), Order(i), source, facts));
+    }
+    Ok(())
+}
+
+fn shape(p: &str, s: &SourceConfig) -> Result<SourceShape, FieldError> {
+    let pos = finite3(&format!("{p}.position_mm"), s.position_mm)?;
+    Ok(match s.kind {
+        SourceKind::Rectangle => {
+            let sz = required(
+                &format!("{p}.size_mm"),
+                s.size_mm,
+                "a rectangle source needs size_mm = [x, y]",
+            )?;
+            positive(&format!("{p}.size_mm"), sz[0].min(sz[1]))?;
+            let normal = match s.normal {
+                None => DVec3::Z,
+                Some([x, y, z]) if x == 0.0 && y == 0.0 && z != 0.0 && z.is_finite() => {
+                    DVec3::new(0.0, 0.0, z.signum())
+                }
+                Some(n) => {
+                    return fail(
+                        format!("{p}.normal"),
+                        format!("= {n:?}: a rectangle lies in z = const, so its normal is [0, 0, 1] or [0, 0, -1]"),
+                    )
+                }
+            };
+            SourceShape::Rectangle {
+                centre: pos,
+                half: [sz[0] / 2.0, sz[1] / 2.0],
+                normal,
+            }
+        }
+        SourceKind::Pencil => {
+            let d = finite3(
+                &format!("{p}.direction"),
+                s.direction.unwrap_or([0.0, 0.0, 1.0]),
+            )?;
+            if d.length() == 0.0 {
+                return fail(format!("{p}.direction"), "must not be zero");
+            }
+            SourceShape::Pencil {
+                origin: pos,
+                direction: d.normalize(),
+            }
+        }
+        SourceKind::Point => SourceShape::Point { origin: pos },
+    })
+}
+
+/// Power fractions per bin (sum 1).
+fn spectrum_on_grid(p: &str, f: &SpectralFn, grid: &SpectralGrid) -> Result<Vec<f64>, FieldError> {
+    let power_bins = f.bin_power(grid);
+    let total: f64 = power_bins.iter().sum();
+    if !(total > 0.0) {
+        return fail(
+            format!("{p}.spectrum"),
+            format!(
+                "has no power on the grid {:.1}-{:.1} nm",
+                grid.lo_nm, grid.hi_nm
+            ),
+        );
+    }
+    Ok(power_bins.iter().map(|x| x / total).collect())
+}
+
+fn power_w(
+    p: &str,
+    s: &SourceConfig,
+    spectrum: &[f64],
+    cmf: &BinnedCmf,
+) -> Result<f64, FieldError> {
+    match (s.power_w, s.luminous_flux_lm) {
+        (Some(w), None) => positive(&format!("{p}.power_w"), w),
+        (None, Some(lm)) => {
+            positive(&format!("{p}.luminous_flux_lm"), lm)?;
+            let lm_per_w = cmf.luminous_flux_lm(spectrum);
+            if !(lm_per_w > 0.0) {
+                return fail(
+                    format!("{p}.luminous_flux_lm"),
+                    "the spectrum is invisible (V = 0): give power_w",
+                );
+            }
+            Ok(lm / lm_per_w)
+        }
+        _ => fail(p, "give exactly one of power_w and luminous_flux_lm"),
+    }
+}

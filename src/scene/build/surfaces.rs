@@ -1,0 +1,68 @@
+//! `[surface.*]` -> opaque surface entities (plane, extent, reflectance per bin); then the
+//! check that none lies inside a body.
+
+use super::super::entities::{self, Name};
+use super::super::field::{fail, finite3, positive, required, FieldError};
+use super::super::spectra::per_bin;
+use super::super::OpaqueSurface;
+use crate::config::{Config, SurfaceConfig, SurfaceShape};
+use crate::geometry::Planar;
+use crate::spectrum::SpectralGrid;
+use std::path::Path;
+
+/// Spawn the surfaces; refuse one inside a body (bodies are spawned before).
+pub fn spawn(
+    world: &mut hecs::World,
+    c: &Config,
+    grid: &SpectralGrid,
+    dir: &Path,
+) -> Result<(), FieldError> {
+    for (name, s) in &c.surface {
+        let p = format!("surface.{name}");
+        let planar = planar(&p, s)?;
+        let f = format!("{p}.reflectance");
+        let reflectance = per_bin(&f, &s.reflectance, grid, dir)?;
+        if let Some(r) = reflectance.iter().find(|r| **r > 1.0 + 1e-12) {
+            return fail(f, format!("reaches {r}: a reflectance must be in [0, 1]"));
+        }
+        let surface = OpaqueSurface {
+            name: name.clone(),
+            planar,
+            reflectance,
+            reflection: s.reflection,
+            priority: s.priority,
+        };
+        world.spawn((Name::new("surface", name), surface));
+    }
+    if let Some((s, b)) = entities::surfaces_inside_bodies(world).first() {
+        return fail(
+            s.clone(),
+            format!("lies inside {b}: opaque surfaces must be in the surrounding medium"),
+        );
+    }
+    Ok(())
+}
+
+fn planar(p: &str, s: &SurfaceConfig) -> Result<Planar, FieldError> {
+    let pos = finite3(&format!("{p}.position_mm"), s.position_mm)?;
+    Ok(match s.shape {
+        SurfaceShape::Rectangle => {
+            let f = format!("{p}.size_mm");
+            let sz = required(&f, s.size_mm, "a rectangle needs size_mm = [x, y]")?;
+            positive(&f, sz[0].min(sz[1]))?;
+            Planar::Rectangle {
+                centre: pos,
+                half: [sz[0] / 2.0, sz[1] / 2.0],
+            }
+        }
+        SurfaceShape::Disc => {
+            let f = format!("{p}.radius_mm");
+            let r = required(&f, s.radius_mm, "a disc needs radius_mm")?;
+            Planar::Disc {
+                centre: pos,
+                radius: positive(&f, r)?,
+            }
+        }
+        SurfaceShape::Plane => Planar::Plane { z: pos.z },
+    })
+}

@@ -1,0 +1,173 @@
+//! Fluorescence tables: each yield matrix's file is read once, before the grid exists (its
+//! emission range widens the grid), and that text then builds the matrix on the grid.
+
+use super::facts::{ExcitationCoverage, FluorescenceFacts};
+use super::field::{fail, positive, FieldError};
+use crate::config::{FluorescenceConfig, YieldConfig};
+use crate::fluorescence::YieldMatrix;
+use crate::spectrum::{SpectralGrid, Tabulated};
+use std::path::{Path, PathBuf};
+
+/// A fluorescence table at its dotted path, with its matrix file's text if it has one.
+pub struct YieldInput {
+    /// Dotted path of the fluorescence table, e.g. `body.cap.phosphor.fluorescence`.
+    pub field: String,
+    pub config: FluorescenceConfig,
+    csv: Option<(PathBuf, String)>,
+}
+
+impl YieldInput {
+    /// Read the table's matrix file (if any) once.
+    pub fn read(field: &str, fl: &FluorescenceConfig, dir: &Path) -> Result<Self, FieldError> {
+        let csv = match &fl.yield_matrix {
+            YieldConfig::Parametric { .. } => None,
+            YieldConfig::Csv(path) => {
+                let full = dir.join(path);
+                let text = std::fs::read_to_string(&full).map_err(|e| {
+                    FieldError::new(
+                        format!("{field}.yield_matrix"),
+                        format!("{}: cannot read: {e}", full.display()),
+                    )
+                })?;
+                Some((full, text))
+            }
+        };
+        Ok(Self {
+            field: field.to_string(),
+            config: fl.clone(),
+            csv,
+        })
+    }
+
+    /// Where the emission lies, nm: a parametric band to 1e-4 of its peak (widened by its
+    /// peak shift over 100 nm of excitation), or a CSV matrix's emission header.
+    pub fn emission_range_nm(&self) -> Option<(f64, f64)> {
+        match (&self.config.yield_matrix, &self.csv) {
+            (YieldConfig::Parametric { parametric: p }, _) => {
+                // exp(-x^2/2) = 1e-4 at x = 4.29 sigma
+                let half = 4.29 * p.emission_fwhm_nm / (8.0 * std::f64::consts::LN_2).sqrt();
+                let shift = p.peak_shift_per_nm.abs() * 100.0;
+                Some((
+                    p.emission_peak_nm - half - shift,
+                    p.emission_peak_nm + half + shift,
+                ))
+            }
+            (_, Some((_, text))) => {
+                let em = csv_header(text);
+                Some((*em.first()?, *em.last()?))
+            }
+            _ => None,
+        }
+    }
+
+    /// Emission width and excitation coverage, for the diagnostics.
+    pub fn facts(&self) -> FluorescenceFacts {
+        match (&self.config.yield_matrix, &self.csv) {
+            (YieldConfig::Parametric { parametric: p }, _) => FluorescenceFacts {
+                emission_fwhm_nm: Some(p.emission_fwhm_nm),
+                excitation: ExcitationCoverage::All,
+            },
+            (_, text) => {
+                let text = text.as_ref().map_or("", |(_, t)| t);
+                let ex: Vec<f64> = data_lines(text)
+                    .skip(1)
+                    .filter_map(|l| l.split(',').next()?.trim().parse().ok())
+                    .collect();
+                FluorescenceFacts {
+                    emission_fwhm_nm: summed_emission_fwhm_nm(text),
+                    excitation: match (ex.first(), ex.last()) {
+                        (Some(&a), Some(&b)) => ExcitationCoverage::RangeNm(a, b),
+                        _ => ExcitationCoverage::None,
+                    },
+                }
+            }
+        }
+    }
+
+    /// The photon yield matrix on `grid`.
+    pub fn matrix(&self, grid: &SpectralGrid) -> Result<YieldMatrix, FieldError> {
+        let (r, fl) = (&self.field, &self.config);
+        if !(0.0..=1.0).contains(&fl.quantum_yield) {
+            return fail(
+                format!("{r}.quantum_yield"),
+                format!("= {}: must be in [0, 1]", fl.quantum_yield),
+            );
+        }
+        let m = match (&fl.yield_matrix, &self.csv) {
+            (YieldConfig::Parametric { parametric }, _) => {
+                positive(
+                    &format!("{r}.yield_matrix.parametric.emission_fwhm_nm"),
+                    parametric.emission_fwhm_nm,
+                )?;
+                YieldMatrix::parametric(grid, parametric, fl.quantum_yield)
+            }
+            (_, Some((full, text))) => YieldMatrix::from_csv_text(
+                grid,
+                text,
+                &full.display().to_string(),
+                fl.quantum_yield,
+                fl.allow_anti_stokes,
+            ),
+            (YieldConfig::Csv(_), None) => unreachable!("read() keeps every CSV's text"),
+        };
+        m.map_err(FieldError::at(format!("{r}.yield_matrix")))
+    }
+}
+
+fn data_lines(text: &str) -> impl Iterator<Item = &str> {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+}
+
+/// The emission wavelengths of an excitation-emission CSV's header (`label, nm...`); cells
+/// that are not numbers are skipped (the matrix's own parser refuses them later).
+fn csv_header(text: &str) -> Vec<f64> {
+    data_lines(text).next().map_or_else(Vec::new, |h| {
+        h.split(',')
+            .skip(1)
+            .filter_map(|c| c.trim().parse().ok())
+            .collect()
+    })
+}
+
+/// FWHM of the summed rows of an excitation-emission CSV, nm.
+fn summed_emission_fwhm_nm(text: &str) -> Option<f64> {
+    let mut lines = data_lines(text);
+    let em: Vec<f64> = lines
+        .next()?
+        .split(',')
+        .skip(1)
+        .map(|c| c.trim().parse().ok())
+        .collect::<Option<_>>()?;
+    let mut sum = vec![0.0; em.len()];
+    for l in lines {
+        for (s, c) in sum.iter_mut().zip(l.split(',').skip(1)) {
+            *s += c.trim().parse::<f64>().ok()?;
+        }
+    }
+    let t = Tabulated::new(em, sum).ok()?;
+    super::spectra::fwhm_nm(&t.nm, &t.value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_summary_sums_rows_and_reads_coverage() {
+        let text = "# c\nex,500,510,520,530\n450,0,1,0,0\n460,0,1,0,0\n";
+        assert!((summed_emission_fwhm_nm(text).unwrap() - 10.0).abs() < 1e-12);
+        assert_eq!(csv_header(text), [500.0, 510.0, 520.0, 530.0]);
+        let input = YieldInput {
+            field: "f".into(),
+            config: toml::from_str("yield_matrix = \"m.csv\"").unwrap(),
+            csv: Some(("m.csv".into(), text.into())),
+        };
+        assert_eq!(input.emission_range_nm(), Some((500.0, 530.0)));
+        assert_eq!(
+            input.facts().excitation,
+            ExcitationCoverage::RangeNm(450.0, 460.0)
+        );
+    }
+}
