@@ -21,7 +21,11 @@ fn mu_per_mm() -> [f64; BINS] {
 fn photon(i: usize) -> (DVec3, DVec3, f64) {
     let a = i as f64 * 0.618_033_988_75;
     let dir = DVec3::new(a.cos() * 0.6, a.sin() * 0.6, 0.8);
-    (DVec3::new(a.fract(), 0.5 * a.fract(), 0.0), dir, 0.01 + 0.1 * a.fract())
+    (
+        DVec3::new(a.fract(), 0.5 * a.fract(), 0.0),
+        dir,
+        0.01 + 0.1 * a.fract(),
+    )
 }
 
 /// (a) columns, as in `PhotonBatch`.
@@ -47,7 +51,8 @@ impl Columns {
             self.dir.push(d);
             self.weight.push(1.0);
             self.flight_mm.push(t);
-            self.spectrum.extend(std::iter::repeat_n(1.0 / BINS as f64, BINS));
+            self.spectrum
+                .extend(std::iter::repeat_n(1.0 / BINS as f64, BINS));
         }
     }
 

@@ -121,7 +121,9 @@ fn region_of(p: DVec3, bodies: &[(Region, String, Body)]) -> Result<Option<u16>,
             b.shape.contains(DVec3::new(p.x, p.y, z))
         };
         if on_face {
-            return Err(format!("starts on the boundary of {bn}; move it off the face"));
+            return Err(format!(
+                "starts on the boundary of {bn}; move it off the face"
+            ));
         }
     }
     Ok(region)
@@ -163,11 +165,8 @@ impl Tables {
             .map(|(r, m)| (*r, m.clone()))
             .collect();
         media.sort_by_key(|m| m.0);
-        let mut surfaces: Vec<OpaqueSurface> = world
-            .query::<&OpaqueSurface>()
-            .iter()
-            .cloned()
-            .collect();
+        let mut surfaces: Vec<OpaqueSurface> =
+            world.query::<&OpaqueSurface>().iter().cloned().collect();
         surfaces.sort_by(|a, b| b.priority.cmp(&a.priority).then(a.name.cmp(&b.name)));
         Self {
             media: media.into_iter().map(|m| m.1).collect(),

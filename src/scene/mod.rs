@@ -14,9 +14,9 @@ pub mod hash;
 pub mod source;
 pub mod spectra;
 pub mod surface;
-pub mod yields;
 #[cfg(test)]
 pub mod test_support;
+pub mod yields;
 
 pub use build::build_scene;
 pub use source::{Source, SourceShape};

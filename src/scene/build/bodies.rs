@@ -149,14 +149,8 @@ fn body_medium(
     }
     let Some(ph) = &b.phosphor else {
         let none = vec![0.0; grid.bins];
-        let m = Medium::from_coefficients(
-            n,
-            &none,
-            &none,
-            &mu_a_binder,
-            PhaseModel::isotropic(),
-            None,
-        );
+        let m =
+            Medium::from_coefficients(n, &none, &none, &mu_a_binder, PhaseModel::isotropic(), None);
         return Ok((m, facts));
     };
     let q = format!("{p}.phosphor");
