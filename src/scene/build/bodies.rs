@@ -2,15 +2,15 @@
 //! entity per body with its shape, its medium (binder, and grains or coefficients) and the
 //! facts of that medium; then the check that no two bodies overlap.
 
-use super::super::entities::{self, Name, Region};
-use super::super::facts::{GrainFacts, MediumFacts};
-use super::super::field::{fail, positive, refractive_index, required, FieldError};
-use super::super::spectra::per_bin;
-use super::super::yields::YieldInput;
-use super::super::{coefficients, grains, Body};
 use crate::config::{BodyConfig, Config, ShapeKind};
 use crate::geometry::Shape;
 use crate::medium::{Medium, PhaseModel};
+use crate::scene::entities::{self, Name, Region};
+use crate::scene::facts::{GrainFacts, MediumFacts};
+use crate::scene::field::{fail, positive, refractive_index, required, FieldError};
+use crate::scene::spectra::per_bin;
+use crate::scene::yields::YieldInput;
+use crate::scene::{coefficients, grains, Body};
 use crate::spectrum::SpectralGrid;
 use glam::DVec3;
 use std::path::Path;

@@ -1,9 +1,9 @@
 //! `[colour]` -> the central zone of a surface map whose colour is judged (the paper's
 //! eq. 7): the map's pixels whose centres lie in the zone, added as the `central` figure.
 
-use super::super::field::{fail, positive, FieldError};
-use super::super::ColourZone;
 use crate::config::ColourConfig;
+use crate::scene::field::{fail, positive, FieldError};
+use crate::scene::ColourZone;
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
 
 /// The zone of `cz` on its map in `layout`; adds the `central` figure to `figures`.

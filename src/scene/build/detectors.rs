@@ -1,11 +1,11 @@
 //! `[detector.*]` -> detector entities (checked against the bodies they name), and the
 //! figures every run reports: escaped, escaped_direct, emitted, and each detector's.
 
-use super::super::entities::{Name, Order};
-use super::super::field::{fail, required, FieldError};
-use super::super::Body;
 use crate::config::{Config, DetectorConfig, DetectorKind, FaceName};
 use crate::geometry::Shape;
+use crate::scene::entities::{Name, Order};
+use crate::scene::field::{fail, required, FieldError};
+use crate::scene::Body;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
 

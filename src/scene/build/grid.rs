@@ -1,10 +1,10 @@
 //! The spectral grid: from `[grid]` where given, else derived from where the sources'
 //! spectra and the fluorescent emission carry power, rounded out to 5 nm.
 
-use super::super::field::{fail, FieldError};
-use super::super::spectra::SpectralFn;
-use super::super::yields::YieldInput;
 use crate::config::{Config, GridConfig};
+use crate::scene::field::{fail, FieldError};
+use crate::scene::spectra::SpectralFn;
+use crate::scene::yields::YieldInput;
 use crate::spectrum::SpectralGrid;
 
 const DEFAULT_BINS: usize = 64;

@@ -2,13 +2,13 @@
 //! cumulative sum), power (given in W or from a luminous flux), and the line width the
 //! diagnostics judge.
 
-use super::super::entities::{Name, Order};
-use super::super::facts::SourceFacts;
-use super::super::field::{fail, finite3, positive, required, FieldError};
-use super::super::spectra::{resolve, SpectralFn};
-use super::super::{Source, SourceShape};
 use crate::colour::BinnedCmf;
 use crate::config::{Config, SourceConfig, SourceKind};
+use crate::scene::entities::{Name, Order};
+use crate::scene::facts::SourceFacts;
+use crate::scene::field::{fail, finite3, positive, required, FieldError};
+use crate::scene::spectra::{resolve, SpectralFn};
+use crate::scene::{Source, SourceShape};
 use crate::spectrum::SpectralGrid;
 use glam::DVec3;
 use std::path::Path;

@@ -1,12 +1,12 @@
 //! `[surface.*]` -> opaque surface entities (plane, extent, reflectance per bin); then the
 //! check that none lies inside a body.
 
-use super::super::entities::{self, Name};
-use super::super::field::{fail, finite3, positive, required, FieldError};
-use super::super::spectra::per_bin;
-use super::super::OpaqueSurface;
 use crate::config::{Config, SurfaceConfig, SurfaceShape};
 use crate::geometry::Planar;
+use crate::scene::entities::{self, Name};
+use crate::scene::field::{fail, finite3, positive, required, FieldError};
+use crate::scene::spectra::per_bin;
+use crate::scene::OpaqueSurface;
 use crate::spectrum::SpectralGrid;
 use std::path::Path;
 
