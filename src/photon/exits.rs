@@ -2,7 +2,9 @@
 //! tallies by the detection stage (in batch order, for determinism).
 
 use crate::config::FaceName;
+use crate::tally::moments::{LedgerTerm, LEDGER_LEN};
 use glam::DVec3;
+use std::ops::{Index, IndexMut};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ExitKind {
@@ -30,27 +32,34 @@ pub struct ExitBatch {
     pub ledger: BatchLedger,
 }
 
-/// Energy bookkeeping of one batch (physics.md section 8), W.
+/// Energy bookkeeping of one batch (docs/model.md, energy ledger): one value per
+/// `LedgerTerm` (W, photons/s or counts, as the term's unit says), indexed by the term.
+/// Surfaces absorb into `Absorbed`; binder absorption, Stokes loss and quantum-yield loss go
+/// to `Heat`; `Lost` is what the bounce limit cut; the reweighting terms are the net weight
+/// change of the importance reweighting (zero in expectation).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct BatchLedger {
-    pub emitted_w: f64,
-    pub escaped_w: f64,
-    /// Absorbed by opaque surfaces.
-    pub absorbed_w: f64,
-    /// Binder absorption plus Stokes loss plus quantum-yield loss.
-    pub heat_w: f64,
-    pub roulette_killed_w: f64,
-    pub roulette_gained_w: f64,
-    /// Cut at the bounce limit.
-    pub lost_w: f64,
-    /// Net weight change of the free-flight importance reweighting (zero in expectation).
-    pub reweight_gained_w: f64,
-    pub reweight_lost_w: f64,
-    /// Photon rates (photons/s) emitted and escaped.
-    pub emitted_photons: f64,
-    pub escaped_photons: f64,
-    pub collisions: f64,
-    pub segments: f64,
+pub struct BatchLedger([f64; LEDGER_LEN]);
+
+impl BatchLedger {
+    /// The values in storage order (`LedgerTerm::ALL`).
+    pub fn values(&self) -> &[f64; LEDGER_LEN] {
+        &self.0
+    }
+}
+
+impl Index<LedgerTerm> for BatchLedger {
+    type Output = f64;
+    #[inline(always)]
+    fn index(&self, t: LedgerTerm) -> &f64 {
+        &self.0[t as usize]
+    }
+}
+
+impl IndexMut<LedgerTerm> for BatchLedger {
+    #[inline(always)]
+    fn index_mut(&mut self, t: LedgerTerm) -> &mut f64 {
+        &mut self.0[t as usize]
+    }
 }
 
 impl ExitBatch {

@@ -4,7 +4,8 @@
 use crate::colour::{deviation_from_white, xyz_to_linear_srgb, Xyz, KM_LM_PER_W};
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
-use crate::tally::{LedgerTerm, RunTally, COMPONENTS, LEDGER_TERMS};
+use crate::tally::moments::LedgerUnit;
+use crate::tally::{LedgerTerm, RunTally, COMPONENTS};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -140,9 +141,14 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
     };
     let mut ledger = BTreeMap::new();
     let mut ledger_se = BTreeMap::new();
-    for (i, name) in LEDGER_TERMS.iter().enumerate().take(9) {
-        ledger.insert(name.to_string(), t.ledger(term_of(i)).value);
-        ledger_se.insert(name.to_string(), se(t, i));
+    // the energy balance: the power terms
+    for term in LedgerTerm::ALL
+        .into_iter()
+        .filter(|t| t.unit() == LedgerUnit::Power)
+    {
+        let e = t.ledger(term);
+        ledger.insert(term.name().to_string(), e.value);
+        ledger_se.insert(term.name().to_string(), e.std_error);
     }
     ledger.insert("relative_imbalance".into(), relative_imbalance(t));
     let n = scene.run.photons.max(1) as f64;
@@ -184,18 +190,10 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
             .filter(|m| m.contains(&(f as u32)))
             .count();
         let slot = &scene.layout.detectors[zone.detector];
-        let area_mm2 = match slot.spec {
-            crate::tally::DetectorSpec::SurfaceMap {
-                nx,
-                ny,
-                x0,
-                x1,
-                y0,
-                y1,
-                ..
-            } => pixels as f64 * (x1 - x0) * (y1 - y0) / (nx * ny) as f64,
-            _ => f64::NAN,
-        };
+        let area_mm2 = slot
+            .spec
+            .map_grid()
+            .map_or(f64::NAN, |g| pixels as f64 * g.pixel_area_mm2());
         let scale = KM_LM_PER_W / area_mm2;
         let rgb = rgb_of(total).map(|v| v * scale);
         let (d, dse) = t
@@ -235,7 +233,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         photon_number: PhotonNumber {
             emitted_photons_per_s: t.ledger_value(LedgerTerm::EmittedPhotons),
             escaped_photons_per_s: t.ledger_value(LedgerTerm::EscapedPhotons),
-            escaped_photons_per_s_std_error: se(t, LedgerTerm::EscapedPhotons as usize),
+            escaped_photons_per_s_std_error: t.ledger(LedgerTerm::EscapedPhotons).std_error,
         },
         colour: ColourSummary {
             central,
@@ -263,14 +261,6 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         complete: !result.interrupted && t.photons == scene.run.photons,
         warnings: crate::diagnostics::all(scene, t),
     }
-}
-
-fn se(t: &RunTally, i: usize) -> f64 {
-    t.ledger(term_of(i)).std_error
-}
-
-fn term_of(i: usize) -> LedgerTerm {
-    LedgerTerm::ALL[i]
 }
 
 /// (emitted + gains - fates) / emitted: zero to rounding when the books close.

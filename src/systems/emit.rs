@@ -7,6 +7,7 @@ use crate::photon::exits::BatchLedger;
 use crate::photon::PhotonBatch;
 use crate::rng::BatchRng;
 use crate::scene::{Scene, SourceShape};
+use crate::tally::LedgerTerm;
 use glam::DVec3;
 
 /// Fill `batch` with `count` new photons of weight `weight_w` drawn from its own stream.
@@ -56,12 +57,13 @@ pub fn emit(
         if mono {
             row[bin] = 1.0;
             emitted[bin] += weight_w;
-            ledger.emitted_photons += weight_w * scene.lambda_nm[bin] / super::HC_W_S_NM;
+            ledger[LedgerTerm::EmittedPhotons] +=
+                weight_w * scene.lambda_nm[bin] / super::HC_W_S_NM;
         } else {
             row.copy_from_slice(&src.spectrum);
             per_source[si] += 1;
         }
-        ledger.emitted_w += weight_w;
+        ledger[LedgerTerm::Emitted] += weight_w;
     }
     // polychromatic packets all carry their source's spectrum: book them per source
     for (src, &n) in scene.sources.iter().zip(per_source.iter()) {
@@ -72,7 +74,8 @@ pub fn emit(
         for (e, s) in emitted.iter_mut().zip(&src.spectrum) {
             *e += w * s;
         }
-        ledger.emitted_photons += super::photon_rate(w, &src.spectrum, &scene.lambda_nm);
+        ledger[LedgerTerm::EmittedPhotons] +=
+            super::photon_rate(w, &src.spectrum, &scene.lambda_nm);
     }
 }
 
@@ -169,5 +172,43 @@ spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
             let r = chi2_test(&obs, &exp, 5.0, 0.01, 3);
             assert!(r.passed, "position\n{}", r.table);
         }
+    }
+
+    #[test]
+    fn sources_are_chosen_by_power() {
+        // three point sources of 1, 3 and 0.5 W at x = 0, 1, 2 mm: the share of photons
+        // from each is its power fraction (chi-square on the source index)
+        let scene = scene_from_toml(
+            r#"
+[grid]
+lo_nm = 500.0
+hi_nm = 510.0
+bins = 1
+[source.a]
+kind = "point"
+position_mm = [0.0, 0.0, 1.0]
+power_w = 1.0
+spectrum = 1.0
+[source.b]
+kind = "point"
+position_mm = [1.0, 0.0, 1.0]
+power_w = 3.0
+spectrum = 1.0
+[source.c]
+kind = "point"
+position_mm = [2.0, 0.0, 1.0]
+power_w = 0.5
+spectrum = 1.0
+"#,
+        );
+        let n = 200_000;
+        let mut index = Vec::with_capacity(n);
+        emit_many(&scene, n, 34, |b| index.extend(b.pos.iter().map(|p| p.x)));
+        let edges = [-0.5, 0.5, 1.5, 2.5];
+        let obs = histogram(index.into_iter(), &edges);
+        let exp: Vec<f64> = [1.0, 3.0, 0.5].iter().map(|p| n as f64 * p / 4.5).collect();
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 1);
+        println!("source index: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
     }
 }

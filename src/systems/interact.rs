@@ -1,17 +1,29 @@
-//! Particle interaction (physics.md section 5): at a collision the packet scatters or
-//! fluoresces. Polychromatic: scatter with probability S / (S + F), weight times (S + F),
-//! the chosen spectrum renormalised; absorbed power that is not re-emitted (binder
-//! absorption, Stokes loss, QY < 1) goes to heat. Monochromatic: the analog game per bin.
-//! The scattering direction comes from the medium's phase model: per-bin Mie tables sample
-//! the mixture over the scattered spectrum and reweight its bins (medium/phase_model.rs).
+//! Particle interaction (docs/model.md, interaction): at a collision the packet scatters,
+//! fluoresces or is absorbed. Polychromatic: scatter with probability S / (S + F), weight
+//! times (S + F), the chosen spectrum renormalised; absorbed power that is not re-emitted
+//! (binder absorption, Stokes loss, QY < 1) goes to heat. Monochromatic: the analog game per
+//! bin. The scattering direction comes from the medium's phase model: per-bin Mie tables
+//! sample the mixture over the scattered spectrum and reweight its bins
+//! (medium/phase_model.rs).
 
 use super::roulette::roulette;
 use crate::config::Estimator;
+use crate::fluorescence::YieldMatrix;
 use crate::geometry::sampling::sample_isotropic;
+use crate::medium::Medium;
 use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::spectrum::kernels::{dot, dot3, scale_by};
+use crate::tally::LedgerTerm;
+
+/// What a collision did to the packet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Outcome {
+    Scattered,
+    Fluoresced,
+    Absorbed,
+}
 
 /// Scatter or re-emit every collided photon.
 pub fn interact(
@@ -28,7 +40,8 @@ pub fn interact(
     }
 }
 
-/// The collision of photon `i`: scatter or fluoresce (`scratch` holds `bins` values).
+/// The collision of photon `i`: choose the outcome by the estimator, give the survivor its
+/// new direction, then play roulette (`scratch` holds `bins` values).
 #[inline]
 pub fn collide(
     batch: &mut PhotonBatch,
@@ -37,115 +50,169 @@ pub fn collide(
     ledger: &mut BatchLedger,
     scratch: &mut [f64],
 ) {
-    let nb = batch.bins;
+    ledger[LedgerTerm::Collisions] += 1.0;
+    let m = &scene.media[batch.region[i] as usize];
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    {
-        ledger.collisions += 1.0;
-        let m = &scene.media[batch.region[i] as usize];
-        let w = batch.weight[i];
-        let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
-        let scattered = if mono {
-            let k = batch.bin[i] as usize;
-            let u = batch.rng.uniform();
-            let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
-            if u < a {
-                true
-            } else if u < a + b
-                && m.fluorescence
-                    .as_ref()
-                    .is_some_and(|f| f.quantum_yield[k] > 0.0)
-            {
-                let fl = m.fluorescence.as_ref().expect("checked");
-                let j = fl.sample_emission_bin(k, batch.rng.uniform());
-                let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
-                ledger.heat_w += w * (1.0 - factor);
-                batch.weight[i] = w * factor;
-                row[k] = 0.0;
-                row[j] = 1.0;
-                batch.bin[i] = j as u16;
-                false
-            } else {
-                ledger.heat_w += w;
-                batch.weight[i] = 0.0;
-                batch.fate[i] = Fate::Dead;
-                return;
-            }
-        } else {
-            // S = s.a, absorbed by grains s.b, by binder s.c, re-emitted F = s.(b E)
-            let (s_pow, a_pow, c_pow) =
-                dot3(row, &m.scatter_albedo, &m.phosphor_albedo, &m.binder_albedo);
-            let f_pow = m
-                .fluorescence
-                .as_ref()
-                .map_or(0.0, |_| dot(row, &m.reemitted_albedo));
-            ledger.heat_w += w * (a_pow - f_pow + c_pow);
-            let kept = s_pow + f_pow;
-            if !(kept > 0.0) {
-                batch.weight[i] = 0.0;
-                batch.fate[i] = Fate::Dead;
-                return;
-            }
-            batch.weight[i] = w * kept;
-            if batch.rng.uniform() * kept < s_pow {
-                scale_by(row, &m.scatter_albedo, 1.0 / s_pow);
-                true
-            } else {
-                let fl = m
-                    .fluorescence
-                    .as_ref()
-                    .expect("f_pow > 0 needs fluorescence");
-                scratch.fill(0.0);
-                for k in 0..nb {
-                    let a = row[k] * m.phosphor_albedo[k];
-                    if a == 0.0 {
-                        continue;
-                    }
-                    let yk = &fl.energy_yield[k * nb..(k + 1) * nb];
-                    for (e, y) in scratch.iter_mut().zip(yk) {
-                        *e += a * y;
-                    }
-                }
-                let inv = 1.0 / f_pow;
-                for (s, e) in row.iter_mut().zip(scratch.iter()) {
-                    *s = e * inv;
-                }
-                false
-            }
-        };
-        batch.dir[i] = if scattered && mono {
+    let outcome = if mono {
+        analog_outcome(batch, i, scene, m, ledger)
+    } else {
+        split_outcome(batch, i, m, ledger, scratch)
+    };
+    batch.dir[i] = match outcome {
+        Outcome::Absorbed => {
+            batch.weight[i] = 0.0;
+            batch.fate[i] = Fate::Dead;
+            return;
+        }
+        Outcome::Scattered if mono => {
             let k = batch.bin[i] as usize;
             m.phase
                 .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng)
-        } else if scattered {
-            // per-bin phase functions: direction from the mixture over the scattered
-            // spectrum, each bin reweighted (medium/phase_model.rs); the row's sum, 1 to
-            // rounding, goes into the weight and the ledger's reweighting terms
-            let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
-            let (dir, f) =
-                m.phase
-                    .sample_direction_for_spectrum(batch.dir[i], row, scratch, &mut batch.rng);
-            let w = batch.weight[i];
-            if f >= 1.0 {
-                ledger.reweight_gained_w += w * (f - 1.0);
-            } else {
-                ledger.reweight_lost_w += w * (1.0 - f);
-            }
-            batch.weight[i] = w * f;
-            dir
-        } else {
-            sample_isotropic(&mut batch.rng)
-        };
-        batch.scatters[i] += 1;
-        batch.events[i] += 1;
-        batch.fate[i] = roulette(
-            &mut batch.weight[i],
-            batch.initial_weight[i],
-            batch.events[i],
-            &scene.run,
-            &mut batch.rng,
-            ledger,
-        );
+        }
+        Outcome::Scattered => scatter_direction_for_spectrum(batch, i, m, ledger, scratch),
+        Outcome::Fluoresced => sample_isotropic(&mut batch.rng),
+    };
+    batch.scatters[i] += 1;
+    batch.events[i] += 1;
+    batch.fate[i] = roulette(
+        &mut batch.weight[i],
+        batch.initial_weight[i],
+        batch.events[i],
+        &scene.run,
+        &mut batch.rng,
+        ledger,
+    );
+}
+
+/// Monochromatic estimator: scatter with the bin's scattering albedo, fluoresce with its
+/// phosphor albedo (where the phosphor re-emits), else be absorbed.
+fn analog_outcome(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    m: &Medium,
+    ledger: &mut BatchLedger,
+) -> Outcome {
+    let k = batch.bin[i] as usize;
+    let u = batch.rng.uniform();
+    let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
+    if u < a {
+        return Outcome::Scattered;
     }
+    match m.fluorescence.as_ref() {
+        Some(fl) if u < a + b && fl.quantum_yield[k] > 0.0 => {
+            fluoresce_in_bin(batch, i, scene, fl, ledger);
+            Outcome::Fluoresced
+        }
+        _ => {
+            ledger[LedgerTerm::Heat] += batch.weight[i];
+            Outcome::Absorbed
+        }
+    }
+}
+
+/// Monochromatic re-emission: a new bin from the yield row; the weight keeps QY times the
+/// Stokes ratio, the rest is heat.
+fn fluoresce_in_bin(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    fl: &YieldMatrix,
+    ledger: &mut BatchLedger,
+) {
+    let nb = batch.bins;
+    let k = batch.bin[i] as usize;
+    let j = fl.sample_emission_bin(k, batch.rng.uniform());
+    let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
+    let w = batch.weight[i];
+    ledger[LedgerTerm::Heat] += w * (1.0 - factor);
+    batch.weight[i] = w * factor;
+    let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+    row[k] = 0.0;
+    row[j] = 1.0;
+    batch.bin[i] = j as u16;
+}
+
+/// Polychromatic estimator: of the row's power S = s.a scatters, s.b is absorbed by grains
+/// and F = s.(b E) of it re-emitted, s.c is absorbed by the binder. The packet keeps S + F
+/// (the rest is heat) and becomes the scattered or the re-emitted spectrum in proportion.
+fn split_outcome(
+    batch: &mut PhotonBatch,
+    i: usize,
+    m: &Medium,
+    ledger: &mut BatchLedger,
+    scratch: &mut [f64],
+) -> Outcome {
+    let nb = batch.bins;
+    let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+    let (s_pow, a_pow, c_pow) = dot3(row, &m.scatter_albedo, &m.phosphor_albedo, &m.binder_albedo);
+    let f_pow = m
+        .fluorescence
+        .as_ref()
+        .map_or(0.0, |_| dot(row, &m.reemitted_albedo));
+    let w = batch.weight[i];
+    ledger[LedgerTerm::Heat] += w * (a_pow - f_pow + c_pow);
+    let kept = s_pow + f_pow;
+    if !(kept > 0.0) {
+        return Outcome::Absorbed;
+    }
+    batch.weight[i] = w * kept;
+    if batch.rng.uniform() * kept < s_pow {
+        scale_by(row, &m.scatter_albedo, 1.0 / s_pow);
+        Outcome::Scattered
+    } else {
+        let fl = m
+            .fluorescence
+            .as_ref()
+            .expect("f_pow > 0 needs fluorescence");
+        reemit_spectrum(row, m, fl, f_pow, scratch);
+        Outcome::Fluoresced
+    }
+}
+
+/// The re-emitted spectrum of a row: sum_k s_k b_k E_k., normalised by its power `f_pow`.
+fn reemit_spectrum(row: &mut [f64], m: &Medium, fl: &YieldMatrix, f_pow: f64, scratch: &mut [f64]) {
+    let nb = row.len();
+    scratch.fill(0.0);
+    for k in 0..nb {
+        let a = row[k] * m.phosphor_albedo[k];
+        if a == 0.0 {
+            continue;
+        }
+        let yk = &fl.energy_yield[k * nb..(k + 1) * nb];
+        for (e, y) in scratch.iter_mut().zip(yk) {
+            *e += a * y;
+        }
+    }
+    let inv = 1.0 / f_pow;
+    for (s, e) in row.iter_mut().zip(scratch.iter()) {
+        *s = e * inv;
+    }
+}
+
+/// Per-bin phase functions: the direction from the mixture over the scattered spectrum,
+/// each bin reweighted (medium/phase_model.rs); the row's sum, 1 to rounding, goes into the
+/// weight and the ledger's reweighting terms.
+fn scatter_direction_for_spectrum(
+    batch: &mut PhotonBatch,
+    i: usize,
+    m: &Medium,
+    ledger: &mut BatchLedger,
+    scratch: &mut [f64],
+) -> glam::DVec3 {
+    let nb = batch.bins;
+    let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+    let (dir, f) =
+        m.phase
+            .sample_direction_for_spectrum(batch.dir[i], row, scratch, &mut batch.rng);
+    let w = batch.weight[i];
+    if f >= 1.0 {
+        ledger[LedgerTerm::ReweightGained] += w * (f - 1.0);
+    } else {
+        ledger[LedgerTerm::ReweightLost] += w * (1.0 - f);
+    }
+    batch.weight[i] = w * f;
+    dir
 }
 
 #[cfg(test)]
@@ -251,6 +318,6 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
             }
         }
         // what was not re-emitted is heat
-        assert!((ledger.heat_w - 100.0 * (1.0 - e)).abs() < 1e-12);
+        assert!((ledger[LedgerTerm::Heat] - 100.0 * (1.0 - e)).abs() < 1e-12);
     }
 }

@@ -1,17 +1,17 @@
-//! Interface refraction (physics.md section 6): at a body face, Fresnel reflection or
+//! Interface refraction (docs/model.md, interfaces): at a body face, Fresnel reflection or
 //! refraction chosen stochastically (weight unchanged), total internal reflection past the
 //! critical angle; at an opaque surface, reflection (diffuse or specular) of the reflected
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
 use super::roulette::roulette;
-use crate::config::ReflectionKind;
+use crate::config::{FaceName, ReflectionKind};
 use crate::geometry::sampling::sample_lambertian;
 use crate::optics::fresnel::fresnel_unpolarised;
 use crate::optics::reflect::{reflect, refract as snell};
 use crate::photon::batch::WORLD;
-use crate::photon::exits::BatchLedger;
 use crate::photon::{ExitBatch, ExitKind, Fate, Hit, PhotonBatch};
 use crate::scene::Scene;
+use crate::tally::LedgerTerm;
 use glam::DVec3;
 
 /// Resolve every photon standing on a boundary.
@@ -23,112 +23,159 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
     }
 }
 
-/// Photon `i` at its boundary: refract, reflect, be absorbed, or escape.
+/// Photon `i` at its boundary: escape the scene, leave or enter a body (refracted or
+/// reflected), or meet an opaque surface; survivors then play roulette.
 #[inline]
 pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
-    let nb = batch.bins;
-    let n_world = scene.media[WORLD as usize].refractive_index;
-    {
-        let d = batch.dir[i];
-        let ledger: &mut BatchLedger = &mut exits.ledger;
-        match batch.hit[i] {
-            Hit::None => unreachable!("a photon at an interface has a hit"),
-            Hit::Escape => {
-                let w = batch.weight[i];
-                ledger.escaped_w += w;
-                ledger.escaped_photons += super::photon_rate(w, batch.row(i), &scene.lambda_nm);
-                exits.push(
-                    ExitKind::Escape,
-                    batch.pos[i],
-                    d,
-                    batch.scatters[i] > 0,
-                    w,
-                    &batch.spectrum[i * nb..(i + 1) * nb],
-                );
-                batch.fate[i] = Fate::Dead;
-                return;
-            }
-            Hit::Exit { body, face, normal } => {
-                let n1 = scene.media[body as usize + 1].refractive_index;
-                let cos_i = d.dot(normal).clamp(0.0, 1.0);
-                let r = fresnel_unpolarised(cos_i, n1, n_world);
-                let refracted = if batch.rng.uniform() < r {
-                    None
-                } else {
-                    snell(d, -normal, n1 / n_world)
-                };
-                match refracted {
-                    None => batch.dir[i] = reflect(d, normal),
-                    Some(t) => {
-                        batch.dir[i] = t;
-                        batch.region[i] = WORLD;
-                        exits.push(
-                            ExitKind::Face { body, face },
-                            batch.pos[i],
-                            t,
-                            batch.scatters[i] > 0,
-                            batch.weight[i],
-                            &batch.spectrum[i * nb..(i + 1) * nb],
-                        );
-                    }
-                }
-            }
-            Hit::Enter { body, normal, .. } => {
-                let n2 = scene.media[body as usize + 1].refractive_index;
-                let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
-                let r = fresnel_unpolarised(cos_i, n_world, n2);
-                let refracted = if batch.rng.uniform() < r {
-                    None
-                } else {
-                    snell(d, normal, n_world / n2)
-                };
-                match refracted {
-                    None => batch.dir[i] = reflect(d, normal),
-                    Some(t) => {
-                        batch.dir[i] = t;
-                        batch.region[i] = body + 1;
-                    }
-                }
-            }
-            Hit::Surface { surface } => {
-                let s = &scene.surfaces[surface as usize];
-                let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
-                let mut kept = 0.0;
-                for (x, r) in row.iter_mut().zip(&s.reflectance) {
-                    *x *= r;
-                    kept += *x;
-                }
-                let w = batch.weight[i];
-                ledger.absorbed_w += w * (1.0 - kept);
-                if !(kept > 0.0) {
-                    batch.weight[i] = 0.0;
-                    batch.fate[i] = Fate::Dead;
-                    return;
-                }
-                for x in row.iter_mut() {
-                    *x /= kept;
-                }
-                batch.weight[i] = w * kept;
-                let normal = if d.z < 0.0 { DVec3::Z } else { DVec3::NEG_Z };
-                batch.dir[i] = match s.reflection {
-                    ReflectionKind::Diffuse => {
-                        batch.scatters[i] += 1;
-                        sample_lambertian(normal, &mut batch.rng)
-                    }
-                    ReflectionKind::Specular => reflect(d, normal),
-                };
-            }
+    let survived = match batch.hit[i] {
+        Hit::None => unreachable!("a photon at an interface has a hit"),
+        Hit::Escape => {
+            escape(batch, i, scene, exits);
+            false
         }
-        batch.events[i] += 1;
-        batch.fate[i] = roulette(
-            &mut batch.weight[i],
-            batch.initial_weight[i],
-            batch.events[i],
-            &scene.run,
-            &mut batch.rng,
-            &mut exits.ledger,
-        );
+        Hit::Exit { body, face, normal } => {
+            leave_body(batch, i, scene, body, face, normal, exits);
+            true
+        }
+        Hit::Enter { body, normal, .. } => {
+            enter_body(batch, i, scene, body, normal);
+            true
+        }
+        Hit::Surface { surface } => strike_surface(batch, i, scene, surface, exits),
+    };
+    if !survived {
+        return;
     }
+    batch.events[i] += 1;
+    batch.fate[i] = roulette(
+        &mut batch.weight[i],
+        batch.initial_weight[i],
+        batch.events[i],
+        &scene.run,
+        &mut batch.rng,
+        &mut exits.ledger,
+    );
+}
+
+/// Nothing ahead: the packet leaves the scene, recorded as an escape.
+fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
+    let w = batch.weight[i];
+    exits.ledger[LedgerTerm::Escaped] += w;
+    exits.ledger[LedgerTerm::EscapedPhotons] +=
+        super::photon_rate(w, batch.row(i), &scene.lambda_nm);
+    record_exit(batch, i, ExitKind::Escape, batch.dir[i], exits);
+    batch.fate[i] = Fate::Dead;
+}
+
+/// Fresnel's choice at a face from index `n1` into `n2` (`normal` faces against the travel,
+/// as `snell` takes it): the refracted direction, or `None` for reflection, Fresnel's or
+/// total internal reflection past the critical angle (where `snell` has no solution).
+fn fresnel_choice(
+    batch: &mut PhotonBatch,
+    i: usize,
+    cos_i: f64,
+    n1: f64,
+    n2: f64,
+    normal: DVec3,
+) -> Option<DVec3> {
+    let r = fresnel_unpolarised(cos_i, n1, n2);
+    if batch.rng.uniform() < r {
+        None
+    } else {
+        snell(batch.dir[i], normal, n1 / n2)
+    }
+}
+
+/// At face `face` of `body` from inside: refract into the world (an exit record) or reflect
+/// back in.
+fn leave_body(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    body: u16,
+    face: FaceName,
+    normal: DVec3,
+    exits: &mut ExitBatch,
+) {
+    let n1 = scene.media[body as usize + 1].refractive_index;
+    let n_world = scene.media[WORLD as usize].refractive_index;
+    let d = batch.dir[i];
+    let cos_i = d.dot(normal).clamp(0.0, 1.0);
+    match fresnel_choice(batch, i, cos_i, n1, n_world, -normal) {
+        None => batch.dir[i] = reflect(d, normal),
+        Some(t) => {
+            batch.dir[i] = t;
+            batch.region[i] = WORLD;
+            record_exit(batch, i, ExitKind::Face { body, face }, t, exits);
+        }
+    }
+}
+
+/// At a face of `body` from the world: refract into the body or reflect off it.
+fn enter_body(batch: &mut PhotonBatch, i: usize, scene: &Scene, body: u16, normal: DVec3) {
+    let n2 = scene.media[body as usize + 1].refractive_index;
+    let n_world = scene.media[WORLD as usize].refractive_index;
+    let d = batch.dir[i];
+    let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
+    match fresnel_choice(batch, i, cos_i, n_world, n2, normal) {
+        None => batch.dir[i] = reflect(d, normal),
+        Some(t) => {
+            batch.dir[i] = t;
+            batch.region[i] = body + 1;
+        }
+    }
+}
+
+/// An opaque surface reflects each bin's reflectance (diffusely or specularly) and absorbs
+/// the rest; returns whether anything was reflected.
+fn strike_surface(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    surface: u16,
+    exits: &mut ExitBatch,
+) -> bool {
+    let nb = batch.bins;
+    let s = &scene.surfaces[surface as usize];
+    let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+    let mut kept = 0.0;
+    for (x, r) in row.iter_mut().zip(&s.reflectance) {
+        *x *= r;
+        kept += *x;
+    }
+    let w = batch.weight[i];
+    exits.ledger[LedgerTerm::Absorbed] += w * (1.0 - kept);
+    if !(kept > 0.0) {
+        batch.weight[i] = 0.0;
+        batch.fate[i] = Fate::Dead;
+        return false;
+    }
+    for x in row.iter_mut() {
+        *x /= kept;
+    }
+    batch.weight[i] = w * kept;
+    let d = batch.dir[i];
+    let normal = if d.z < 0.0 { DVec3::Z } else { DVec3::NEG_Z };
+    batch.dir[i] = match s.reflection {
+        ReflectionKind::Diffuse => {
+            batch.scatters[i] += 1;
+            sample_lambertian(normal, &mut batch.rng)
+        }
+        ReflectionKind::Specular => reflect(d, normal),
+    };
+    true
+}
+
+/// Record photon `i` leaving along `dir` as an exit of `kind`.
+fn record_exit(batch: &PhotonBatch, i: usize, kind: ExitKind, dir: DVec3, exits: &mut ExitBatch) {
+    exits.push(
+        kind,
+        batch.pos[i],
+        dir,
+        batch.scatters[i] > 0,
+        batch.weight[i],
+        batch.row(i),
+    );
 }
 
 #[cfg(test)]
@@ -139,7 +186,6 @@ mod tests {
     //! law, and past the critical angle every photon is reflected.
 
     use super::*;
-    use crate::config::FaceName;
     use crate::scene::test_support::scene_from_toml;
     use crate::stats::chi2::chi2_test;
 

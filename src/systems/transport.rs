@@ -8,6 +8,7 @@ use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, Hit, PhotonBatch};
 use crate::scene::Scene;
 use crate::spectrum::kernels::{attenuate, dot};
+use crate::tally::LedgerTerm;
 use glam::DVec3;
 
 /// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
@@ -65,7 +66,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     {
-        ledger.segments += 1.0;
+        ledger[LedgerTerm::Segments] += 1.0;
         let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
         let (dist, hit) = next_boundary(scene, region, p, d);
         let m = &scene.media[region as usize];
@@ -124,9 +125,9 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             }
         }
         if sum >= 1.0 {
-            ledger.reweight_gained_w += w * (sum - 1.0);
+            ledger[LedgerTerm::ReweightGained] += w * (sum - 1.0);
         } else {
-            ledger.reweight_lost_w += w * (1.0 - sum);
+            ledger[LedgerTerm::ReweightLost] += w * (1.0 - sum);
         }
         batch.weight[i] = w * sum;
         if sum <= 0.0 {

@@ -9,76 +9,75 @@ use crate::photon::exits::BatchLedger;
 use serde::Deserialize;
 use serde::Serialize;
 
-/// Names of the ledger's scalar terms, in storage order.
-pub const LEDGER_TERMS: [&str; 13] = [
-    "emitted_w",
-    "escaped_w",
-    "absorbed_w",
-    "heat_w",
-    "roulette_killed_w",
-    "roulette_gained_w",
-    "lost_w",
-    "reweight_gained_w",
-    "reweight_lost_w",
-    "emitted_photons_per_s",
-    "escaped_photons_per_s",
-    "collisions",
-    "segments",
-];
+/// Define the ledger's terms once: variant, stored name and unit, in storage order. The
+/// enum, `LedgerTerm::ALL`, the names and the units all come from this one list.
+macro_rules! ledger_terms {
+    ($($term:ident => $name:literal, $unit:ident;)*) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum LedgerTerm {
+            $($term,)*
+        }
 
+        impl LedgerTerm {
+            /// Every term, in storage order.
+            pub const ALL: [LedgerTerm; LEDGER_LEN] = [$(LedgerTerm::$term,)*];
+
+            /// The term's name in summaries and validation cases.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(LedgerTerm::$term => $name,)*
+                }
+            }
+
+            pub const fn unit(self) -> LedgerUnit {
+                match self {
+                    $(LedgerTerm::$term => LedgerUnit::$unit,)*
+                }
+            }
+        }
+    };
+}
+
+/// Number of ledger terms.
+pub const LEDGER_LEN: usize = 13;
+
+/// What a ledger term counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LedgerTerm {
-    Emitted = 0,
-    Escaped,
-    Absorbed,
-    Heat,
-    RouletteKilled,
-    RouletteGained,
-    Lost,
-    ReweightGained,
-    ReweightLost,
-    EmittedPhotons,
-    EscapedPhotons,
-    Collisions,
-    Segments,
+pub enum LedgerUnit {
+    /// Power, W: the terms of the energy balance.
+    Power,
+    /// Photon rate, photons/s.
+    PhotonRate,
+    /// Events (segments, collisions).
+    Count,
 }
 
-impl LedgerTerm {
-    /// Every term, in storage order (`LEDGER_TERMS` names them).
-    pub const ALL: [LedgerTerm; 13] = [
-        LedgerTerm::Emitted,
-        LedgerTerm::Escaped,
-        LedgerTerm::Absorbed,
-        LedgerTerm::Heat,
-        LedgerTerm::RouletteKilled,
-        LedgerTerm::RouletteGained,
-        LedgerTerm::Lost,
-        LedgerTerm::ReweightGained,
-        LedgerTerm::ReweightLost,
-        LedgerTerm::EmittedPhotons,
-        LedgerTerm::EscapedPhotons,
-        LedgerTerm::Collisions,
-        LedgerTerm::Segments,
-    ];
+ledger_terms! {
+    Emitted => "emitted_w", Power;
+    Escaped => "escaped_w", Power;
+    Absorbed => "absorbed_w", Power;
+    Heat => "heat_w", Power;
+    RouletteKilled => "roulette_killed_w", Power;
+    RouletteGained => "roulette_gained_w", Power;
+    Lost => "lost_w", Power;
+    ReweightGained => "reweight_gained_w", Power;
+    ReweightLost => "reweight_lost_w", Power;
+    EmittedPhotons => "emitted_photons_per_s", PhotonRate;
+    EscapedPhotons => "escaped_photons_per_s", PhotonRate;
+    Collisions => "collisions", Count;
+    Segments => "segments", Count;
 }
 
-fn ledger_values(l: &BatchLedger) -> [f64; 13] {
-    [
-        l.emitted_w,
-        l.escaped_w,
-        l.absorbed_w,
-        l.heat_w,
-        l.roulette_killed_w,
-        l.roulette_gained_w,
-        l.lost_w,
-        l.reweight_gained_w,
-        l.reweight_lost_w,
-        l.emitted_photons,
-        l.escaped_photons,
-        l.collisions,
-        l.segments,
-    ]
-}
+/// Names of the ledger's terms, in storage order.
+pub const LEDGER_TERMS: [&str; LEDGER_LEN] = {
+    let mut names = [""; LEDGER_LEN];
+    let mut i = 0;
+    while i < LEDGER_LEN {
+        names[i] = LedgerTerm::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// One batch's binned exits: dense cells, with the list of touched blocks so that adding it
 /// to the run costs what the batch touched, not the whole layout.
@@ -159,8 +158,8 @@ pub struct RunTally {
     pub scale: FixedScale,
     pub sum: Vec<i128>,
     pub sum_sq_per_n: Vec<i128>,
-    pub ledger_sum: [i128; 13],
-    pub ledger_sum_sq_per_n: [i128; 13],
+    pub ledger_sum: [i128; LEDGER_LEN],
+    pub ledger_sum_sq_per_n: [i128; LEDGER_LEN],
     pub photons: u64,
     pub batches: u64,
     /// The batches this tally holds, as sorted disjoint half-open ranges.
@@ -168,12 +167,12 @@ pub struct RunTally {
     pub figures: FigureGroups,
 }
 
-/// Which unit each ledger term uses.
+/// The fixed-point units (of the value and of its square) of ledger term `i`.
 fn ledger_units(s: &FixedScale, i: usize) -> (f64, f64) {
-    match i {
-        0..=8 => (s.power_w, s.power_sq),
-        9 | 10 => (s.photons, s.photons_sq),
-        _ => (s.count, s.count_sq),
+    match LedgerTerm::ALL[i].unit() {
+        LedgerUnit::Power => (s.power_w, s.power_sq),
+        LedgerUnit::PhotonRate => (s.photons, s.photons_sq),
+        LedgerUnit::Count => (s.count, s.count_sq),
     }
 }
 
@@ -184,8 +183,8 @@ impl RunTally {
             scale,
             sum: vec![0; bins * blocks],
             sum_sq_per_n: vec![0; bins * blocks],
-            ledger_sum: [0; 13],
-            ledger_sum_sq_per_n: [0; 13],
+            ledger_sum: [0; LEDGER_LEN],
+            ledger_sum_sq_per_n: [0; LEDGER_LEN],
             photons: 0,
             batches: 0,
             batch_ranges: Vec::new(),
@@ -205,7 +204,7 @@ impl RunTally {
                 self.sum_sq_per_n[i] += to_fixed(x * x / n, u2);
             }
         }
-        for (i, x) in ledger_values(&b.ledger).iter().enumerate() {
+        for (i, x) in b.ledger.values().iter().enumerate() {
             let (u, u2) = ledger_units(&self.scale, i);
             self.ledger_sum[i] += to_fixed(*x, u);
             self.ledger_sum_sq_per_n[i] += to_fixed(x * x / n, u2);
@@ -294,7 +293,7 @@ impl RunTally {
         for (a, b) in self.sum_sq_per_n.iter_mut().zip(&o.sum_sq_per_n) {
             *a += b;
         }
-        for i in 0..13 {
+        for i in 0..LEDGER_LEN {
             self.ledger_sum[i] += o.ledger_sum[i];
             self.ledger_sum_sq_per_n[i] += o.ledger_sum_sq_per_n[i];
         }
