@@ -60,35 +60,20 @@ pub fn write_map(
     slot: &DetectorSlot,
     path: &Path,
 ) -> Result<(), Error> {
-    let DetectorSpec::SurfaceMap {
-        nx,
-        ny,
-        x0,
-        x1,
-        y0,
-        y1,
-        ..
-    } = slot.spec
-    else {
+    let Some(grid) = slot.spec.map_grid() else {
         return Ok(());
     };
     let mut s = String::from("x_mm,y_mm,power_w,X,Y,Z\n");
-    for iy in 0..ny {
-        for ix in 0..nx {
-            let b = slot.first_block + iy * nx + ix;
-            let cells = &t.block(b);
-            let xyz = scene.cmf.xyz(cells);
-            let p: f64 = cells.iter().sum();
-            let (cx, cy) = (
-                x0 + (ix as f64 + 0.5) * (x1 - x0) / nx as f64,
-                y0 + (iy as f64 + 0.5) * (y1 - y0) / ny as f64,
-            );
-            let _ = writeln!(
-                s,
-                "{cx:.5},{cy:.5},{p:.6e},{:.6e},{:.6e},{:.6e}",
-                xyz.x, xyz.y, xyz.z
-            );
-        }
+    for p in 0..grid.pixels() {
+        let cells = &t.block(slot.first_block + p);
+        let xyz = scene.cmf.xyz(cells);
+        let power: f64 = cells.iter().sum();
+        let (cx, cy) = grid.centre_mm(p);
+        let _ = writeln!(
+            s,
+            "{cx:.5},{cy:.5},{power:.6e},{:.6e},{:.6e},{:.6e}",
+            xyz.x, xyz.y, xyz.z
+        );
     }
     crate::io::write_atomic(path, s.as_bytes())
 }

@@ -4,7 +4,7 @@
 use crate::colour::{srgb8, xyz_to_linear_srgb};
 use crate::error::Error;
 use crate::scene::Scene;
-use crate::tally::{DetectorSlot, DetectorSpec, RunTally};
+use crate::tally::{DetectorSlot, RunTally};
 use std::path::Path;
 
 /// Linear sRGB per pixel, row-major from y0 (bottom) to y1.
@@ -13,16 +13,16 @@ pub fn map_rgb(
     tally: &RunTally,
     slot: &DetectorSlot,
 ) -> (usize, usize, Vec<[f64; 3]>) {
-    let DetectorSpec::SurfaceMap { nx, ny, .. } = slot.spec else {
+    let Some(grid) = slot.spec.map_grid() else {
         return (0, 0, Vec::new());
     };
-    let px = (0..nx * ny)
+    let px = (0..grid.pixels())
         .map(|p| {
             let b = slot.first_block + p;
             xyz_to_linear_srgb(scene.cmf.xyz(&tally.block(b)))
         })
         .collect();
-    (nx, ny, px)
+    (grid.nx, grid.ny, px)
 }
 
 /// Encode linear RGB pixels (scaled by `1 / norm`) as an 8-bit sRGB image, +y up, each

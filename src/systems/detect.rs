@@ -54,23 +54,11 @@ pub fn bin_records(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
                             tally.add(d.first_block, row)
                         }
                         DetectorSpec::SurfaceMap {
-                            body: b,
-                            face: f,
-                            nx,
-                            ny,
-                            x0,
-                            x1,
-                            y0,
-                            y1,
+                            body: b, face: f, ..
                         } if b == body && f == face => {
+                            let grid = d.spec.map_grid().expect("a map");
                             let p = exits.pos[r];
-                            let ix = (((p.x - x0) / (x1 - x0) * nx as f64).floor().max(0.0)
-                                as usize)
-                                .min(nx - 1);
-                            let iy = (((p.y - y0) / (y1 - y0) * ny as f64).floor().max(0.0)
-                                as usize)
-                                .min(ny - 1);
-                            tally.add(d.first_block + iy * nx + ix, row);
+                            tally.add(d.first_block + grid.pixel_of(p.x, p.y), row);
                         }
                         _ => {}
                     }

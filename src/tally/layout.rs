@@ -27,6 +27,62 @@ pub enum DetectorSpec {
     EscapeHemisphere { hemisphere: Hemisphere },
 }
 
+/// The pixel grid of a surface map: `nx` x `ny` pixels covering [x0, x1] x [y0, y1] mm,
+/// numbered row-major from (x0, y0). Detection, the layout and the map writers all take
+/// their pixel geometry from here.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapGrid {
+    pub nx: usize,
+    pub ny: usize,
+    pub x0_mm: f64,
+    pub x1_mm: f64,
+    pub y0_mm: f64,
+    pub y1_mm: f64,
+}
+
+impl MapGrid {
+    pub fn pixels(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// Pixel side lengths (mm).
+    pub fn pitch_mm(&self) -> (f64, f64) {
+        (
+            (self.x1_mm - self.x0_mm) / self.nx as f64,
+            (self.y1_mm - self.y0_mm) / self.ny as f64,
+        )
+    }
+
+    /// The pixel holding (x, y) mm; points on or past an edge go to the edge pixel.
+    #[inline]
+    pub fn pixel_of(&self, x_mm: f64, y_mm: f64) -> usize {
+        let ix = (((x_mm - self.x0_mm) / (self.x1_mm - self.x0_mm) * self.nx as f64)
+            .floor()
+            .max(0.0) as usize)
+            .min(self.nx - 1);
+        let iy = (((y_mm - self.y0_mm) / (self.y1_mm - self.y0_mm) * self.ny as f64)
+            .floor()
+            .max(0.0) as usize)
+            .min(self.ny - 1);
+        iy * self.nx + ix
+    }
+
+    /// Centre (mm) of pixel `p`.
+    pub fn centre_mm(&self, p: usize) -> (f64, f64) {
+        let (ix, iy) = (p % self.nx, p / self.nx);
+        let (dx, dy) = self.pitch_mm();
+        (
+            self.x0_mm + (ix as f64 + 0.5) * dx,
+            self.y0_mm + (iy as f64 + 0.5) * dy,
+        )
+    }
+
+    /// Area of one pixel (mm^2).
+    pub fn pixel_area_mm2(&self) -> f64 {
+        (self.x1_mm - self.x0_mm) * (self.y1_mm - self.y0_mm) / self.pixels() as f64
+    }
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct DetectorSlot {
     pub name: String,
@@ -37,9 +93,32 @@ pub struct DetectorSlot {
 }
 
 impl DetectorSpec {
+    /// A surface map's pixel grid.
+    pub fn map_grid(&self) -> Option<MapGrid> {
+        match *self {
+            DetectorSpec::SurfaceMap {
+                nx,
+                ny,
+                x0,
+                x1,
+                y0,
+                y1,
+                ..
+            } => Some(MapGrid {
+                nx,
+                ny,
+                x0_mm: x0,
+                x1_mm: x1,
+                y0_mm: y0,
+                y1_mm: y1,
+            }),
+            _ => None,
+        }
+    }
+
     pub fn blocks(&self) -> usize {
         match *self {
-            DetectorSpec::SurfaceMap { nx, ny, .. } => nx * ny,
+            DetectorSpec::SurfaceMap { .. } => self.map_grid().expect("a map").pixels(),
             DetectorSpec::SurfaceSpectrum { .. } => 1,
             DetectorSpec::EscapeAngle { bins } => bins,
             DetectorSpec::EscapeHemisphere { .. } => 2,
@@ -94,5 +173,31 @@ impl TallyLayout {
             .iter()
             .enumerate()
             .find(|(_, d)| d.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MapGrid;
+
+    #[test]
+    fn pixel_centres_map_back_to_their_pixels() {
+        let g = MapGrid {
+            nx: 5,
+            ny: 3,
+            x0_mm: -1.0,
+            x1_mm: 1.5,
+            y0_mm: 0.0,
+            y1_mm: 0.6,
+        };
+        for p in 0..g.pixels() {
+            let (x, y) = g.centre_mm(p);
+            assert_eq!(g.pixel_of(x, y), p);
+        }
+        // edges and beyond clamp to the edge pixels
+        assert_eq!(g.pixel_of(-1.0, 0.0), 0);
+        assert_eq!(g.pixel_of(1.5, 0.6), g.pixels() - 1);
+        assert_eq!(g.pixel_of(-9.0, 9.0), 2 * 5);
+        assert!((g.pixel_area_mm2() * g.pixels() as f64 - 2.5 * 0.6).abs() < 1e-15);
     }
 }
