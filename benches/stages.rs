@@ -3,14 +3,12 @@
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use fluoray::cli::run::{load_scene, trace, Engine};
-use fluoray::photon::exits::BatchLedger;
 use fluoray::photon::{ExitBatch, Fate, PhotonBatch};
-use fluoray::rng::BatchRng;
 use fluoray::scene::Scene;
 use fluoray::systems::{
     detect::detect, emit::emit, interact::interact, refract::refract, transport::transport,
 };
-use fluoray::tally::BatchTally;
+use fluoray::tally::{BatchTally, RunTally};
 use std::path::Path;
 
 const BATCH: usize = 1024;
@@ -31,25 +29,24 @@ fn led(photons: u64) -> Scene {
 fn batches(scene: &Scene, steps: usize) -> (PhotonBatch, ExitBatch) {
     let nb = scene.grid.bins;
     let mut b = PhotonBatch::new(nb);
-    b.rng = BatchRng::for_batch(1, 0);
-    let mut exits = ExitBatch::default();
-    exits.clear(nb);
-    emit(
-        &mut b,
-        scene,
-        BATCH,
-        scene.total_power_w / BATCH as f64,
-        &mut exits.ledger,
-        &mut exits.emitted,
-    );
+    let mut exits = fresh_exits(nb);
+    let weight_w = scene.total_power_w / BATCH as f64;
+    emit(&mut b, scene, 0..BATCH as u64, weight_w, &mut exits);
     let mut scratch = Vec::new();
     for _ in 0..steps {
-        transport(&mut b, scene, &mut exits.ledger);
-        interact(&mut b, scene, &mut exits.ledger, &mut scratch);
+        transport(&mut b, scene, &mut exits.ledgers);
+        interact(&mut b, scene, &mut exits.ledgers, &mut scratch);
         refract(&mut b, scene, &mut exits);
         b.compact();
     }
     (b, exits)
+}
+
+/// An empty exit batch for photons 0..BATCH.
+fn fresh_exits(nb: usize) -> ExitBatch {
+    let mut e = ExitBatch::default();
+    e.reset(nb, 0, BATCH as u64, 256);
+    e
 }
 
 fn stages(c: &mut Criterion) {
@@ -59,11 +56,11 @@ fn stages(c: &mut Criterion) {
     g.throughput(Throughput::Elements(BATCH as u64));
     g.bench_function("emission", |bch| {
         let mut b = PhotonBatch::new(nb);
-        let mut emitted = vec![0.0; nb];
+        let mut e = fresh_exits(nb);
         bch.iter(|| {
             b.clear();
-            let mut l = BatchLedger::default();
-            emit(&mut b, &scene, BATCH, 1e-6, &mut l, &mut emitted);
+            e.reset(nb, 0, BATCH as u64, 256);
+            emit(&mut b, &scene, 0..BATCH as u64, 1e-6, &mut e);
         })
     });
     // photons in the bulk of the cap: after a few steps most are mid-flight or colliding
@@ -75,7 +72,7 @@ fn stages(c: &mut Criterion) {
                 b.fate.iter_mut().for_each(|f| *f = Fate::Propagating);
                 b
             },
-            |mut b| transport(&mut b, &scene, &mut BatchLedger::default()),
+            |mut b| transport(&mut b, &scene, &mut fresh_exits(nb).ledgers),
             BatchSize::LargeInput,
         )
     });
@@ -84,22 +81,18 @@ fn stages(c: &mut Criterion) {
         .fate
         .iter_mut()
         .for_each(|f| *f = Fate::Propagating);
-    transport(&mut collided, &scene, &mut BatchLedger::default());
+    transport(&mut collided, &scene, &mut fresh_exits(nb).ledgers);
     g.bench_function("particle_interaction", |bch| {
         let mut scratch = Vec::new();
         bch.iter_batched(
-            || collided.clone(),
-            |mut b| interact(&mut b, &scene, &mut BatchLedger::default(), &mut scratch),
+            || (collided.clone(), fresh_exits(nb)),
+            |(mut b, mut e)| interact(&mut b, &scene, &mut e.ledgers, &mut scratch),
             BatchSize::LargeInput,
         )
     });
     g.bench_function("interface_refraction", |bch| {
         bch.iter_batched(
-            || {
-                let mut e = ExitBatch::default();
-                e.clear(nb);
-                (collided.clone(), e)
-            },
+            || (collided.clone(), fresh_exits(nb)),
             |(mut b, mut e)| refract(&mut b, &scene, &mut e),
             BatchSize::LargeInput,
         )
@@ -114,7 +107,15 @@ fn stages(c: &mut Criterion) {
     };
     g.bench_function("detection", |bch| {
         let mut t = BatchTally::new(nb, scene.layout.blocks, scene.figures.len());
-        bch.iter(|| detect(&exits, &scene, &mut t))
+        let new_run = || {
+            let f = scene.figures.len();
+            RunTally::new(nb, scene.layout.blocks, f, scene.fixed_scale())
+        };
+        bch.iter_batched(
+            new_run,
+            |mut run| detect(&exits, &scene, &mut t, &mut run),
+            BatchSize::LargeInput,
+        )
     });
     g.finish();
 }

@@ -1,10 +1,11 @@
-//! Random streams tied to batches, not threads: stream = f(seed, batch_id), so results do
-//! not depend on which worker traces which batch (architecture.md, "Random numbers").
+//! Random streams tied to photons, not batches or threads: photon i of a run draws from
+//! stream f(seed, i), so its whole history, and so the tally, does not depend on the
+//! engine, the batch size, the thread count or the sharding (docs/model.md, random numbers).
 
 use rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-/// One batch's random stream (xoshiro256++ seeded by splitmix64 of the (seed, batch) pair).
+/// One photon's random stream (xoshiro256++ seeded by splitmix64 of the (seed, photon) pair).
 #[derive(Clone, Debug)]
 pub struct BatchRng {
     inner: Xoshiro256PlusPlus,
@@ -19,10 +20,11 @@ fn splitmix64(mut z: u64) -> u64 {
 }
 
 impl BatchRng {
-    /// The stream of batch `batch_id` of a run seeded with `seed`.
-    pub fn for_batch(seed: u64, batch_id: u64) -> Self {
+    /// The stream of photon `photon` (its index in the run) of a run seeded with `seed`.
+    #[inline]
+    pub fn for_photon(seed: u64, photon: u64) -> Self {
         let mixed =
-            splitmix64(splitmix64(seed) ^ splitmix64(batch_id.wrapping_add(0x5851_F42D_4C95_7F2D)));
+            splitmix64(splitmix64(seed) ^ splitmix64(photon.wrapping_add(0x5851_F42D_4C95_7F2D)));
         Self {
             inner: Xoshiro256PlusPlus::seed_from_u64(mixed),
         }
@@ -30,7 +32,7 @@ impl BatchRng {
 
     /// A stream from a plain seed (tests, one-off sampling).
     pub fn from_seed(seed: u64) -> Self {
-        Self::for_batch(seed, u64::MAX)
+        Self::for_photon(seed, u64::MAX)
     }
 
     /// Uniform in [0, 1) with 53 random bits.
@@ -57,10 +59,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn streams_differ_by_batch_and_repeat_by_seed() {
-        let mut a = BatchRng::for_batch(1, 0);
-        let mut b = BatchRng::for_batch(1, 1);
-        let mut c = BatchRng::for_batch(1, 0);
+    fn streams_differ_by_photon_and_repeat_by_seed() {
+        let mut a = BatchRng::for_photon(1, 0);
+        let mut b = BatchRng::for_photon(1, 1);
+        let mut c = BatchRng::for_photon(1, 0);
         let (x, y, z) = (a.next_u64(), b.next_u64(), c.next_u64());
         assert_ne!(x, y);
         assert_eq!(x, z);

@@ -152,18 +152,19 @@ fn re_emission_is_isotropic() {
         fl,
     );
     let mut batch = PhotonBatch::new(nb);
-    batch.rng = fluoray::rng::BatchRng::from_seed(5);
     let n = 100_000;
-    for _ in 0..n {
-        let i = batch.push(glam::DVec3::new(0.0, 0.0, 0.1), glam::DVec3::Z, 1.0, 0, 1);
+    for p in 0..n {
+        let rng = fluoray::rng::BatchRng::for_photon(5, p as u64);
+        let pos = glam::DVec3::new(0.0, 0.0, 0.1);
+        let i = batch.push(pos, glam::DVec3::Z, 1.0, 0, 1, p as u32, rng);
         let row = batch.row_mut(i);
         row[5] = 1.0; // blue, absorbed
         batch.fate[i] = Fate::Collided;
     }
     let mut exits = ExitBatch::default();
-    exits.clear(nb);
+    exits.reset(nb, 0, n as u64, 256);
     let mut scratch = Vec::new();
-    fluoray::systems::interact::interact(&mut batch, &scene, &mut exits.ledger, &mut scratch);
+    fluoray::systems::interact::interact(&mut batch, &scene, &mut exits.ledgers, &mut scratch);
     let edges: Vec<f64> = (0..=20).map(|i| -1.0 + 0.1 * i as f64).collect();
     let cos = fluoray::stats::chi2::histogram(batch.dir.iter().map(|d| d.z), &edges);
     let phi_edges: Vec<f64> = (0..=20)

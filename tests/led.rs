@@ -1,6 +1,6 @@
 //! The white LED (physics.md section 7): the ledger closes, photon number is conserved when
 //! nothing absorbs, the bare die shows its blue square, phosphor moves the colour to
-//! yellow, and results do not depend on the thread count.
+//! yellow, and results do not depend on the engine, the thread count or the batch size.
 
 mod common;
 use common::*;
@@ -141,40 +141,29 @@ fn led_yield_keeps_qy_one_on_the_grid() {
 }
 
 #[test]
-fn digest_is_the_same_for_1_2_and_8_threads_in_both_engines() {
+fn one_digest_for_every_engine_thread_count_and_batch_size() {
+    // photon i draws from stream (seed, i) and the tally blocks photons by index, so the
+    // engine, the thread count and the batch size (multiples of 256) change nothing
     use fluoray::cli::run::{trace, Engine};
-    let scene = led(&["run.photons=5000", "run.batch_size=128"]);
-    for engine in [Engine::Pipeline, Engine::Scalar] {
-        let d: Vec<String> = [1, 2, 8]
-            .iter()
-            .map(|&t| fluoray::tally::tally_digest(&trace(&scene, t, engine, false).tally))
-            .collect();
-        assert!(d.iter().all(|x| *x == d[0]), "{engine:?}: {d:?}");
-    }
-}
-
-#[test]
-fn scalar_and_pipeline_engines_agree_within_errors() {
-    use fluoray::cli::run::{trace, Engine};
-    let scene = led(&["run.photons=30000"]);
-    let a = trace(&scene, 2, Engine::Pipeline, false);
-    let b = trace(&scene, 2, Engine::Scalar, false);
-    assert_ne!(
-        fluoray::tally::tally_digest(&a.tally),
-        fluoray::tally::tally_digest(&b.tally),
-        "different random orders"
-    );
-    for name in ["escaped", "top", "side", "central"] {
-        let f = scene.figures.index(name).unwrap();
-        for (c, what) in [(0, "power"), (1, "X"), (3, "Z")] {
-            let (va, sa) = a.tally.figures.derived(f, |v| Some(v[c])).unwrap();
-            let (vb, sb) = b.tally.figures.derived(f, |v| Some(v[c])).unwrap();
-            let z = (va - vb) / sa.hypot(sb);
-            // 12 comparisons: Sidak-style margin of 4 sigma
-            assert!(
-                z.abs() < 4.0,
-                "{name} {what}: {va} +- {sa} vs {vb} +- {sb}, z = {z}"
-            );
+    let mut digests = Vec::new();
+    for batch_size in [256, 4096] {
+        let bs = format!("run.batch_size={batch_size}");
+        let scene = led(&["run.photons=6000", &bs]);
+        for engine in [Engine::Pipeline, Engine::Scalar] {
+            for threads in [1, 2, 8] {
+                let t = trace(&scene, threads, engine, false).tally;
+                assert_eq!(t.photons, 6000);
+                let d = fluoray::tally::tally_digest(&t);
+                digests.push((
+                    format!("{engine:?} {threads} threads, batch {batch_size}"),
+                    d,
+                ));
+            }
         }
     }
+    let first = &digests[0].1;
+    assert!(
+        digests.iter().all(|(_, d)| d == first),
+        "digests differ: {digests:#?}"
+    );
 }

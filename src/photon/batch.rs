@@ -1,6 +1,7 @@
 //! One batch of photon packets in structure-of-arrays layout. Positions and directions are
 //! columns; the spectrum is one row of `bins` values per photon (power fractions summing to
-//! one; the packet's power is `weight` times the row). The batch owns its random stream.
+//! one; the packet's power is `weight` times the row). Each photon carries its own random
+//! stream and its index in the batch (its ledger row), both moving with it at compaction.
 
 use crate::config::FaceName;
 use crate::rng::BatchRng;
@@ -65,7 +66,10 @@ pub struct PhotonBatch {
     pub scatters: Vec<u32>,
     /// Weight at emission (roulette threshold is relative to it).
     pub initial_weight: Vec<f64>,
-    pub rng: BatchRng,
+    /// Index of the photon in its batch (its row of the batch's ledgers).
+    pub photon: Vec<u32>,
+    /// The photon's random stream.
+    pub rng: Vec<BatchRng>,
 }
 
 impl PhotonBatch {
@@ -84,7 +88,8 @@ impl PhotonBatch {
             events: Vec::new(),
             scatters: Vec::new(),
             initial_weight: Vec::new(),
-            rng: BatchRng::from_seed(0),
+            photon: Vec::new(),
+            rng: Vec::new(),
         }
     }
 
@@ -108,11 +113,23 @@ impl PhotonBatch {
         self.events.clear();
         self.scatters.clear();
         self.initial_weight.clear();
+        self.photon.clear();
+        self.rng.clear();
     }
 
-    /// Append one photon; the spectrum row starts at zero for the caller to fill.
+    /// Append photon `photon` of the batch with its stream `rng`; the spectrum row starts at
+    /// zero for the caller to fill.
     #[allow(clippy::too_many_arguments)]
-    pub fn push(&mut self, pos: DVec3, dir: DVec3, weight: f64, bin: u16, region: u16) -> usize {
+    pub fn push(
+        &mut self,
+        pos: DVec3,
+        dir: DVec3,
+        weight: f64,
+        bin: u16,
+        region: u16,
+        photon: u32,
+        rng: BatchRng,
+    ) -> usize {
         let i = self.len();
         self.pos.push(pos);
         self.dir.push(dir);
@@ -125,6 +142,8 @@ impl PhotonBatch {
         self.events.push(0);
         self.scatters.push(0);
         self.initial_weight.push(weight);
+        self.photon.push(photon);
+        self.rng.push(rng);
         i
     }
 
@@ -136,8 +155,8 @@ impl PhotonBatch {
         &mut self.spectrum[i * self.bins..(i + 1) * self.bins]
     }
 
-    /// Remove dead photons, keeping the survivors' order (so the random stream is consumed
-    /// in the same order whoever traces the batch).
+    /// Remove dead photons, keeping the survivors' order (exit records then come out in the
+    /// same order whoever traces the batch).
     pub fn compact(&mut self) {
         let nb = self.bins;
         let mut w = 0;
@@ -157,6 +176,8 @@ impl PhotonBatch {
                 self.events[w] = self.events[r];
                 self.scatters[w] = self.scatters[r];
                 self.initial_weight[w] = self.initial_weight[r];
+                self.photon[w] = self.photon[r];
+                self.rng.swap(w, r);
             }
             w += 1;
         }
@@ -171,6 +192,8 @@ impl PhotonBatch {
         self.events.truncate(w);
         self.scatters.truncate(w);
         self.initial_weight.truncate(w);
+        self.photon.truncate(w);
+        self.rng.truncate(w);
     }
 }
 
@@ -182,7 +205,16 @@ mod tests {
     fn compaction_keeps_survivors_in_order() {
         let mut b = PhotonBatch::new(2);
         for k in 0..5 {
-            let i = b.push(DVec3::splat(k as f64), DVec3::Z, k as f64, 0, WORLD);
+            let rng = BatchRng::for_photon(1, k);
+            let i = b.push(
+                DVec3::splat(k as f64),
+                DVec3::Z,
+                k as f64,
+                0,
+                WORLD,
+                k as u32,
+                rng,
+            );
             b.row_mut(i)[1] = k as f64;
         }
         b.fate[1] = Fate::Dead;
@@ -190,5 +222,9 @@ mod tests {
         b.compact();
         assert_eq!(b.weight, vec![0.0, 2.0, 4.0]);
         assert_eq!(b.spectrum, vec![0.0, 0.0, 0.0, 2.0, 0.0, 4.0]);
+        assert_eq!(b.photon, vec![0, 2, 4]);
+        // each survivor keeps its own stream
+        let want = BatchRng::for_photon(1, 4).next_u64();
+        assert_eq!(b.rng[2].next_u64(), want);
     }
 }

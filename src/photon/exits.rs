@@ -14,25 +14,36 @@ pub enum ExitKind {
     Escape,
 }
 
-/// A batch's exit records and its scalar ledger terms (W).
+/// A batch's exit records, each photon's ledger and each statistical block's emitted
+/// spectrum. Detection bins the records photon by photon (`order`), so that every sum comes
+/// out in the same order whatever engine traced the batch.
 #[derive(Clone, Debug, Default)]
 pub struct ExitBatch {
     pub batch_id: u64,
+    /// Index in the run of the batch's first photon.
+    pub first_photon: u64,
     pub photons: u64,
+    /// Photons per statistical block (the last one of a run may hold fewer).
+    pub block_photons: u64,
     pub bins: usize,
     pub kind: Vec<ExitKind>,
+    /// The photon (index in the batch) each record belongs to.
+    pub photon: Vec<u32>,
     pub pos: Vec<DVec3>,
     pub dir: Vec<DVec3>,
     /// Whether the light was scattered or re-emitted at least once.
     pub diffuse: Vec<bool>,
     /// Power per bin, W (weight already folded in).
     pub power: Vec<f64>,
-    /// Emitted power per bin, W.
+    /// Emitted power per bin, W, one row per statistical block.
     pub emitted: Vec<f64>,
-    pub ledger: BatchLedger,
+    /// Each photon's ledger.
+    pub ledgers: Vec<BatchLedger>,
+    /// Record indices sorted by photon, records of one photon in event order.
+    pub order: Vec<u32>,
 }
 
-/// Energy bookkeeping of one batch (docs/model.md, energy ledger): one value per
+/// Energy bookkeeping of one photon or block (docs/model.md, energy ledger): one value per
 /// `LedgerTerm` (W, photons/s or counts, as the term's unit says), indexed by the term.
 /// Surfaces absorb into `Absorbed`; binder absorption, Stokes loss and quantum-yield loss go
 /// to `Heat`; `Lost` is what the bounce limit cut; the reweighting terms are the net weight
@@ -44,6 +55,14 @@ impl BatchLedger {
     /// The values in storage order (`LedgerTerm::ALL`).
     pub fn values(&self) -> &[f64; LEDGER_LEN] {
         &self.0
+    }
+}
+
+impl std::ops::AddAssign<&BatchLedger> for BatchLedger {
+    fn add_assign(&mut self, o: &BatchLedger) {
+        for (a, b) in self.0.iter_mut().zip(&o.0) {
+            *a += b;
+        }
     }
 }
 
@@ -63,26 +82,55 @@ impl IndexMut<LedgerTerm> for BatchLedger {
 }
 
 impl ExitBatch {
-    pub fn clear(&mut self, bins: usize) {
+    /// Empty, ready for `photons` photons from index `first_photon` of the run in blocks of
+    /// `block_photons`.
+    pub fn reset(&mut self, bins: usize, first_photon: u64, photons: u64, block_photons: u64) {
+        assert!(block_photons > 0, "a statistical block holds photons");
         self.bins = bins;
+        self.first_photon = first_photon;
+        self.photons = photons;
+        self.block_photons = block_photons;
         self.kind.clear();
+        self.photon.clear();
         self.pos.clear();
         self.dir.clear();
         self.diffuse.clear();
         self.power.clear();
+        self.order.clear();
         self.emitted.clear();
-        self.emitted.resize(bins, 0.0);
-        self.ledger = BatchLedger::default();
+        self.emitted.resize(self.blocks() * bins, 0.0);
+        self.ledgers.clear();
+        self.ledgers
+            .resize(photons as usize, BatchLedger::default());
     }
 
-    /// Drop the records, keeping the ledger and emitted spectrum (the scalar engine bins
-    /// each photon's exits as it dies).
-    pub fn clear_records(&mut self) {
-        self.kind.clear();
-        self.pos.clear();
-        self.dir.clear();
-        self.diffuse.clear();
-        self.power.clear();
+    /// Statistical blocks in the batch.
+    pub fn blocks(&self) -> usize {
+        self.photons.div_ceil(self.block_photons) as usize
+    }
+
+    /// Emitted power per bin of the block holding photon `photon` of the batch.
+    pub fn emitted_row_mut(&mut self, photon: usize) -> &mut [f64] {
+        let b = photon / self.block_photons as usize;
+        &mut self.emitted[b * self.bins..(b + 1) * self.bins]
+    }
+
+    /// Sort the records by photon (a stable counting sort into `order`).
+    pub fn order_by_photon(&mut self) {
+        let mut start = vec![0u32; self.photons as usize + 1];
+        for &p in &self.photon {
+            start[p as usize + 1] += 1;
+        }
+        for j in 1..start.len() {
+            start[j] += start[j - 1];
+        }
+        self.order.clear();
+        self.order.resize(self.photon.len(), 0);
+        for (r, &p) in self.photon.iter().enumerate() {
+            let slot = &mut start[p as usize];
+            self.order[*slot as usize] = r as u32;
+            *slot += 1;
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -97,10 +145,12 @@ impl ExitBatch {
         &self.power[i * self.bins..(i + 1) * self.bins]
     }
 
-    /// Record an exit of `weight` times `spectrum`.
+    /// Record an exit of photon `photon` carrying `weight` times `spectrum`.
+    #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
         kind: ExitKind,
+        photon: u32,
         pos: DVec3,
         dir: DVec3,
         diffuse: bool,
@@ -108,6 +158,7 @@ impl ExitBatch {
         spectrum: &[f64],
     ) {
         self.kind.push(kind);
+        self.photon.push(photon);
         self.pos.push(pos);
         self.dir.push(dir);
         self.diffuse.push(diffuse);

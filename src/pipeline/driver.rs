@@ -1,15 +1,15 @@
 //! emission --chan<Work>--> transport workers x N --chan<Work>--> detection (this thread),
-//! with empty buffers returning to emission through a free list. Batch b always uses stream
-//! f(seed, b) and is added to the run tally in batch order, so results are identical for any
-//! thread count. Memory is bounded by the pool of buffers, not by the photon count.
+//! with empty buffers returning to emission through a free list. Photon i always uses stream
+//! f(seed, i) and batches are added to the run tally in batch order, block by block, so
+//! results are identical for any thread count, batch size (a multiple of 256) or engine. Memory is bounded by the pool of buffers, not by the photon count.
 
 use super::counters::StageCounters;
 use super::in_order::InOrder;
 use super::trace::trace_batch;
 use crate::photon::{ExitBatch, PhotonBatch};
-use crate::rng::BatchRng;
 use crate::scene::Scene;
 use crate::systems::{detect::detect, emit::emit};
+use crate::tally::moments::block_photons;
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -61,6 +61,7 @@ pub fn run_pipeline_from(
     let bins = scene.grid.bins;
     let run = &scene.run;
     let batch_size = run.batch_size as u64;
+    let block = block_photons(run.batch_size);
     let weight_w = scene.total_power_w / run.photons as f64;
     let pool = 2 * threads + 2;
     let (free_tx, free_rx) = unbounded::<Work>();
@@ -99,22 +100,19 @@ pub fn run_pipeline_from(
                     let Ok(mut w) = free_rx.recv() else { break };
                     let t = Instant::now();
                     let first = b * batch_size;
-                    let count = (run.photons.saturating_sub(first)).min(batch_size) as usize;
+                    let count = (run.photons.saturating_sub(first)).min(batch_size);
                     w.photons.clear();
                     w.photons.batch_id = b;
-                    w.photons.rng = BatchRng::for_batch(run.seed, b);
-                    w.exits.clear(bins);
+                    w.exits.reset(bins, first, count, block);
                     w.exits.batch_id = b;
-                    w.exits.photons = count as u64;
                     emit(
                         &mut w.photons,
                         scene,
-                        count,
+                        first..first + count,
                         weight_w,
-                        &mut w.exits.ledger,
-                        &mut w.exits.emitted,
+                        &mut w.exits,
                     );
-                    c.emission.record(t, count);
+                    c.emission.record(t, count as usize);
                     if work_tx.send(w).is_err() {
                         break;
                     }
@@ -153,8 +151,7 @@ pub fn run_pipeline_from(
             pending.push(w.exits.batch_id, w);
             while let Some(w) = pending.pop_ready() {
                 let t = Instant::now();
-                detect(&w.exits, scene, &mut scratch_tally);
-                tally.add_batch(&scratch_tally);
+                detect(&w.exits, scene, &mut scratch_tally, &mut tally);
                 counters.detection.record(t, w.exits.len());
                 on_batch(w.exits.photons, &tally);
                 let _ = free_tx.send(w);

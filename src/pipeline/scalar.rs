@@ -1,66 +1,52 @@
 //! The scalar reference engine: one photon at a time through the same physics functions
-//! (hop, collide, cross) until it dies, one such loop per thread, no stage channels. Batches
-//! keep their random streams and are added in batch order, so it is deterministic too; it
-//! consumes each stream in a different order from the wavefront loop, so it agrees with the
-//! pipeline within statistical error, not bit for bit. It is the baseline the pipeline is
-//! judged against.
+//! (hop, collide, cross) until it dies, one such loop per thread, no stage channels. Each
+//! photon draws from its own stream, f(seed, photon index), and the collector bins each
+//! batch's exits photon by photon, as for the pipeline, so both engines give the same tally
+//! bit for bit. It is the baseline the pipeline is judged against.
 
 use super::counters::StageCounters;
 use super::driver::RunResult;
 use super::in_order::InOrder;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
-use crate::rng::BatchRng;
 use crate::scene::Scene;
-use crate::systems::detect::{bin_records, close_batch};
+use crate::systems::detect::detect;
 use crate::systems::{emit::emit, interact::collide, refract::cross, transport::hop};
+use crate::tally::moments::block_photons;
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
-/// Trace one batch photon by photon into `tally`.
+/// Trace batch `batch_id` photon by photon into `exits` (records ordered by photon).
 pub fn trace_batch_scalar(
     scene: &Scene,
     batch_id: u64,
     photon: &mut PhotonBatch,
     exits: &mut ExitBatch,
     scratch: &mut Vec<f64>,
-    tally: &mut BatchTally,
 ) {
     let run = &scene.run;
     let bs = run.batch_size as u64;
-    let count = run.photons.saturating_sub(batch_id * bs).min(bs);
+    let first = batch_id * bs;
+    let count = run.photons.saturating_sub(first).min(bs);
     let weight_w = scene.total_power_w / run.photons as f64;
-    tally.reset();
-    tally.batch_id = batch_id;
-    tally.photons = count;
-    exits.clear(scene.grid.bins);
+    exits.reset(scene.grid.bins, first, count, block_photons(run.batch_size));
     exits.batch_id = batch_id;
-    exits.photons = count;
-    photon.rng = BatchRng::for_batch(run.seed, batch_id);
     scratch.resize(scene.grid.bins, 0.0);
-    for _ in 0..count {
+    for g in first..first + count {
         photon.clear();
-        emit(
-            photon,
-            scene,
-            1,
-            weight_w,
-            &mut exits.ledger,
-            &mut exits.emitted,
-        );
+        emit(photon, scene, g..g + 1, weight_w, exits);
         loop {
+            let ledger = &mut exits.ledgers[photon.photon[0] as usize];
             match photon.fate[0] {
-                Fate::Propagating => hop(photon, 0, scene, &mut exits.ledger),
-                Fate::Collided => collide(photon, 0, scene, &mut exits.ledger, scratch),
+                Fate::Propagating => hop(photon, 0, scene, ledger),
+                Fate::Collided => collide(photon, 0, scene, ledger, scratch),
                 Fate::AtInterface => cross(photon, 0, scene, exits),
                 Fate::Dead => break,
             }
         }
-        bin_records(exits, scene, tally);
-        exits.clear_records();
     }
-    close_batch(exits, scene, tally);
+    exits.order_by_photon();
 }
 
 /// Run batches `batches` on `threads` scalar loops.
@@ -90,13 +76,11 @@ pub fn run_scalar_from(
     let (blocks, figures) = (scene.layout.blocks, scene.figures.len());
     let next = AtomicU64::new(batches.start);
     let pool = 2 * threads + 2;
-    let (free_tx, free_rx) = unbounded::<BatchTally>();
+    let (free_tx, free_rx) = unbounded::<ExitBatch>();
     for _ in 0..pool {
-        free_tx
-            .send(BatchTally::new(bins, blocks, figures))
-            .expect("free list open");
+        free_tx.send(ExitBatch::default()).expect("free list open");
     }
-    let (done_tx, done_rx) = bounded::<BatchTally>(pool);
+    let (done_tx, done_rx) = bounded::<ExitBatch>(pool);
     let mut tally =
         resume.unwrap_or_else(|| RunTally::new(bins, blocks, figures, scene.fixed_scale()));
     let mut counters = StageCounters::default();
@@ -109,21 +93,20 @@ pub fn run_scalar_from(
             handles.push(s.spawn(move || {
                 let mut c = StageCounters::default();
                 let mut photon = PhotonBatch::new(bins);
-                let mut exits = ExitBatch::default();
                 let mut scratch = Vec::new();
                 loop {
                     if stop.load(Ordering::Relaxed) {
                         break;
                     }
-                    let Ok(mut t) = free_rx.recv() else { break };
+                    let Ok(mut exits) = free_rx.recv() else { break };
                     let b = next.fetch_add(1, Ordering::Relaxed);
                     if b >= end {
                         break;
                     }
                     let t0 = Instant::now();
-                    trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch, &mut t);
-                    c.scalar_trace.record(t0, t.photons as usize);
-                    if done_tx.send(t).is_err() {
+                    trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch);
+                    c.scalar_trace.record(t0, exits.photons as usize);
+                    if done_tx.send(exits).is_err() {
                         break;
                     }
                 }
@@ -131,17 +114,20 @@ pub fn run_scalar_from(
             }));
         }
         drop(done_tx);
-        let mut pending: InOrder<BatchTally> = InOrder::new(batches.start);
+        let mut pending: InOrder<ExitBatch> = InOrder::new(batches.start);
+        let mut block = BatchTally::new(bins, blocks, figures);
         while pending.next() < batches.end {
-            let Ok(t) = done_rx.recv() else {
+            let Ok(exits) = done_rx.recv() else {
                 interrupted = true;
                 break;
             };
-            pending.push(t.batch_id, t);
-            while let Some(t) = pending.pop_ready() {
-                tally.add_batch(&t);
-                on_batch(t.photons, &tally);
-                let _ = free_tx.send(t);
+            pending.push(exits.batch_id, exits);
+            while let Some(exits) = pending.pop_ready() {
+                let t = Instant::now();
+                detect(&exits, scene, &mut block, &mut tally);
+                counters.detection.record(t, exits.len());
+                on_batch(exits.photons, &tally);
+                let _ = free_tx.send(exits);
             }
         }
         drop(free_tx);

@@ -12,7 +12,8 @@ fn count(batch: &PhotonBatch, fate: Fate) -> usize {
     batch.fate.iter().filter(|f| **f == fate).count()
 }
 
-/// Trace `batch` to extinction, recording exits and ledger terms in `exits`.
+/// Trace `batch` to extinction, recording exits (ordered by photon) and each photon's
+/// ledger in `exits`.
 pub fn trace_batch(
     batch: &mut PhotonBatch,
     scene: &Scene,
@@ -23,12 +24,12 @@ pub fn trace_batch(
     let mut live = batch.len();
     while live > 0 {
         let t = Instant::now();
-        transport(batch, scene, &mut exits.ledger);
+        transport(batch, scene, &mut exits.ledgers);
         counters.transport.record(t, live);
 
         let collided = count(batch, Fate::Collided);
         let t = Instant::now();
-        interact(batch, scene, &mut exits.ledger, scratch);
+        interact(batch, scene, &mut exits.ledgers, scratch);
         counters.particle_interaction.record(t, collided);
 
         let t = Instant::now();
@@ -45,4 +46,6 @@ pub fn trace_batch(
             batch.compact();
         }
     }
+    // sorting the records here keeps it off the collecting thread
+    exits.order_by_photon();
 }

@@ -223,7 +223,7 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         photons: t.photons,
         seed: scene.run.seed,
         threads: result.threads,
-        batches: t.batches,
+        batches: t.batch_ranges.iter().map(|r| r.1 - r.0).sum(),
         wall_s: result.wall_s,
         photons_per_s: t.photons as f64 / result.wall_s.max(1e-9),
         photons_total: scene.run.photons,

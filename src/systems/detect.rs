@@ -1,79 +1,104 @@
-//! Detection: bin one batch's exit records into its batch tally (maps, face spectra,
-//! escape by angle and by hemisphere (direct and diffuse apart), built-in escaped/direct/emitted spectra) and its figures (power and
-//! XYZ per detector and central zone). Runs on the collecting thread in batch order.
+//! Detection: bin one batch's exit records into its statistical blocks' tallies (maps, face
+//! spectra, escape by angle and by hemisphere (direct and diffuse apart), built-in
+//! escaped/direct/emitted spectra) and figures (power and XYZ per detector and central
+//! zone), and add each block to the run. Records are taken photon by photon, in event order,
+//! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
+//! the collecting thread in batch order.
 
 use crate::config::Hemisphere;
 use crate::photon::{ExitBatch, ExitKind};
 use crate::scene::Scene;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
-use crate::tally::{BatchTally, DetectorSpec, COMPONENTS};
+use crate::tally::{BatchTally, DetectorSpec, RunTally, COMPONENTS};
 
-/// Bin a whole batch: reset `tally`, bin the records, close the batch.
-pub fn detect(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
-    tally.reset();
-    tally.batch_id = exits.batch_id;
-    tally.photons = exits.photons;
-    bin_records(exits, scene, tally);
-    close_batch(exits, scene, tally);
+/// Bin a whole batch (its records ordered by `ExitBatch::order_by_photon`) block by block
+/// into `block` and add each block to `run`; then record the batch as done.
+pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mut RunTally) {
+    assert_eq!(exits.order.len(), exits.len(), "records ordered by photon");
+    let k = exits.block_photons;
+    debug_assert_eq!(exits.first_photon % k, 0, "batches start on a block");
+    let mut next = 0;
+    for b in 0..exits.blocks() {
+        let photons = b as u64 * k..((b as u64 + 1) * k).min(exits.photons);
+        block.reset();
+        block.block_id = (exits.first_photon + photons.start) / k;
+        block.photons = photons.end - photons.start;
+        while next < exits.len() && (exits.photon[exits.order[next] as usize] as u64) < photons.end
+        {
+            bin_record(exits, exits.order[next] as usize, scene, block);
+            next += 1;
+        }
+        close_block(exits, b, photons, scene, block);
+        run.add_block(block);
+    }
+    run.record_batch(exits.batch_id);
 }
 
-/// Bin the exit records of `exits` into `tally` (adds; no reset).
-pub fn bin_records(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
-    for r in 0..exits.len() {
-        let row = exits.row(r);
-        match exits.kind[r] {
-            ExitKind::Escape => {
-                tally.add(BLOCK_ESCAPED, row);
-                if !exits.diffuse[r] {
-                    tally.add(BLOCK_ESCAPED_DIRECT, row);
-                }
-                for d in &scene.layout.detectors {
-                    match d.spec {
-                        DetectorSpec::EscapeAngle { bins } => {
-                            let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
-                            let b = ((theta / std::f64::consts::PI * bins as f64) as usize)
-                                .min(bins - 1);
-                            tally.add(d.first_block + b, row);
-                        }
-                        DetectorSpec::EscapeHemisphere { hemisphere } => {
-                            let up = exits.dir[r].z >= 0.0;
-                            if up == (hemisphere == Hemisphere::Up) {
-                                tally.add(d.first_block + exits.diffuse[r] as usize, row);
-                            }
-                        }
-                        _ => {}
+/// Bin exit record `r` of `exits` into `tally` (adds).
+fn bin_record(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally) {
+    let row = exits.row(r);
+    match exits.kind[r] {
+        ExitKind::Escape => {
+            tally.add(BLOCK_ESCAPED, row);
+            if !exits.diffuse[r] {
+                tally.add(BLOCK_ESCAPED_DIRECT, row);
+            }
+            for d in &scene.layout.detectors {
+                match d.spec {
+                    DetectorSpec::EscapeAngle { bins } => {
+                        let theta = exits.dir[r].z.clamp(-1.0, 1.0).acos();
+                        let b =
+                            ((theta / std::f64::consts::PI * bins as f64) as usize).min(bins - 1);
+                        tally.add(d.first_block + b, row);
                     }
+                    DetectorSpec::EscapeHemisphere { hemisphere } => {
+                        let up = exits.dir[r].z >= 0.0;
+                        if up == (hemisphere == Hemisphere::Up) {
+                            tally.add(d.first_block + exits.diffuse[r] as usize, row);
+                        }
+                    }
+                    _ => {}
                 }
             }
-            ExitKind::Face { body, face } => {
-                for d in &scene.layout.detectors {
-                    match d.spec {
-                        DetectorSpec::SurfaceSpectrum { body: b, face: f }
-                            if b == body && f == face =>
-                        {
-                            tally.add(d.first_block, row)
-                        }
-                        DetectorSpec::SurfaceMap {
-                            body: b, face: f, ..
-                        } if b == body && f == face => {
-                            let grid = d.spec.map_grid().expect("a map");
-                            let p = exits.pos[r];
-                            tally.add(d.first_block + grid.pixel_of(p.x, p.y), row);
-                        }
-                        _ => {}
+        }
+        ExitKind::Face { body, face } => {
+            for d in &scene.layout.detectors {
+                match d.spec {
+                    DetectorSpec::SurfaceSpectrum { body: b, face: f }
+                        if b == body && f == face =>
+                    {
+                        tally.add(d.first_block, row)
                     }
+                    DetectorSpec::SurfaceMap {
+                        body: b, face: f, ..
+                    } if b == body && f == face => {
+                        let grid = d.spec.map_grid().expect("a map");
+                        let p = exits.pos[r];
+                        tally.add(d.first_block + grid.pixel_of(p.x, p.y), row);
+                    }
+                    _ => {}
                 }
             }
         }
     }
 }
 
-/// Finish a batch: its ledger and emitted spectrum, then the figures of every touched block.
-pub fn close_batch(exits: &ExitBatch, scene: &Scene, tally: &mut BatchTally) {
-    tally.ledger = exits.ledger;
-    tally.add(BLOCK_EMITTED, &exits.emitted);
+/// Finish statistical block `b` of the batch (its `photons`, indices in the batch): the
+/// photons' ledgers summed in photon order, its emitted spectrum, then the figures of every
+/// touched tally block.
+fn close_block(
+    exits: &ExitBatch,
+    b: usize,
+    photons: std::ops::Range<u64>,
+    scene: &Scene,
+    tally: &mut BatchTally,
+) {
+    for l in &exits.ledgers[photons.start as usize..photons.end as usize] {
+        tally.ledger += l;
+    }
+    let nb = exits.bins;
+    tally.add(BLOCK_EMITTED, &exits.emitted[b * nb..(b + 1) * nb]);
     // figures: power and XYZ of each touched block, added to the figures holding it
-    let nb = scene.grid.bins;
     let cmf = &scene.cmf;
     let (touched, cells_all, figure_values) = tally.split_for_figures();
     for &blk in touched {

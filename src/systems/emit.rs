@@ -3,80 +3,76 @@
 
 use crate::config::Estimator;
 use crate::geometry::sampling::{sample_isotropic, sample_lambertian};
-use crate::photon::exits::BatchLedger;
-use crate::photon::PhotonBatch;
+use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
 use crate::scene::{Scene, SourceShape};
 use crate::tally::LedgerTerm;
 use glam::DVec3;
 
-/// Fill `batch` with `count` new photons of weight `weight_w` drawn from its own stream.
-/// The emitted power and spectrum go to `ledger` and `emitted`.
+/// Append photons `photons` of the run (indices in the run; `exits` holds their batch) to
+/// `batch`, each of weight `weight_w` drawn from its own stream. The emitted power goes to
+/// each photon's ledger and its block's emitted spectrum.
 pub fn emit(
     batch: &mut PhotonBatch,
     scene: &Scene,
-    count: usize,
+    photons: std::ops::Range<u64>,
     weight_w: f64,
-    ledger: &mut BatchLedger,
-    emitted: &mut [f64],
+    exits: &mut ExitBatch,
 ) {
     let nb = scene.grid.bins;
-    let mono = scene.run.estimator == Estimator::Monochromatic;
-    // photons per source this call (a handful of sources: a small vector, reused per call)
-    let mut per_source = vec![0u64; scene.sources.len()];
-    for _ in 0..count {
-        let rng: &mut BatchRng = &mut batch.rng;
-        let u = rng.uniform();
-        let si = scene
-            .source_cdf
-            .partition_point(|&c| c < u)
-            .min(scene.sources.len() - 1);
+    for g in photons {
+        let j = (g - exits.first_photon) as usize;
+        let mut rng = BatchRng::for_photon(scene.run.seed, g);
+        let (si, pos, dir, bin) = sample_start(scene, &mut rng);
         let src = &scene.sources[si];
-        let (pos, dir) = match src.shape {
-            SourceShape::Rectangle {
-                centre,
-                half,
-                normal,
-            } => {
-                let (a, b) = (rng.uniform(), rng.uniform());
-                let p =
-                    centre + DVec3::new((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1], 0.0);
-                (p, sample_lambertian(normal, rng))
-            }
-            SourceShape::Pencil { origin, direction } => (origin, direction),
-            SourceShape::Point { origin } => (origin, sample_isotropic(rng)),
-        };
-        let bin = if mono {
-            let u = rng.uniform();
-            src.spectrum_cdf.partition_point(|&c| c <= u).min(nb - 1)
-        } else {
-            0
-        };
-        let i = batch.push(pos, dir, weight_w, bin as u16, src.region);
+        let i = batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
         let row = batch.row_mut(i);
-        if mono {
+        if scene.run.estimator == Estimator::Monochromatic {
             row[bin] = 1.0;
-            emitted[bin] += weight_w;
-            ledger[LedgerTerm::EmittedPhotons] +=
-                weight_w * scene.lambda_nm[bin] / super::HC_W_S_NM;
         } else {
             row.copy_from_slice(&src.spectrum);
-            per_source[si] += 1;
         }
+        let row = &batch.spectrum[i * nb..(i + 1) * nb];
+        let ledger = &mut exits.ledgers[j];
         ledger[LedgerTerm::Emitted] += weight_w;
-    }
-    // polychromatic packets all carry their source's spectrum: book them per source
-    for (src, &n) in scene.sources.iter().zip(per_source.iter()) {
-        if n == 0 {
-            continue;
+        ledger[LedgerTerm::EmittedPhotons] += super::photon_rate(weight_w, row, &scene.lambda_nm);
+        for (e, s) in exits.emitted_row_mut(j).iter_mut().zip(row) {
+            *e += weight_w * s;
         }
-        let w = weight_w * n as f64;
-        for (e, s) in emitted.iter_mut().zip(&src.spectrum) {
-            *e += w * s;
-        }
-        ledger[LedgerTerm::EmittedPhotons] +=
-            super::photon_rate(w, &src.spectrum, &scene.lambda_nm);
     }
+}
+
+/// A photon's start: a source by power (its index), a point, a direction, and for the
+/// monochromatic estimator a bin of the source spectrum (else 0).
+fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usize) {
+    let u = rng.uniform();
+    let si = scene
+        .source_cdf
+        .partition_point(|&c| c < u)
+        .min(scene.sources.len() - 1);
+    let src = &scene.sources[si];
+    let (pos, dir) = match src.shape {
+        SourceShape::Rectangle {
+            centre,
+            half,
+            normal,
+        } => {
+            let (a, b) = (rng.uniform(), rng.uniform());
+            let p = centre + DVec3::new((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1], 0.0);
+            (p, sample_lambertian(normal, rng))
+        }
+        SourceShape::Pencil { origin, direction } => (origin, direction),
+        SourceShape::Point { origin } => (origin, sample_isotropic(rng)),
+    };
+    let bin = if scene.run.estimator == Estimator::Monochromatic {
+        let u = rng.uniform();
+        src.spectrum_cdf
+            .partition_point(|&c| c <= u)
+            .min(scene.grid.bins - 1)
+    } else {
+        0
+    };
+    (si, pos, dir, bin)
 }
 
 #[cfg(test)]
@@ -101,15 +97,17 @@ power_w = 2.0
 spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
 "#;
 
-    /// Emit `n` photons in chunks, calling `each` on every chunk's batch.
+    /// Emit `n` photons in chunks, calling `each` on every chunk's batch; `seed` picks
+    /// the photon indices (and so the streams) used.
     fn emit_many(scene: &Scene, n: usize, seed: u64, mut each: impl FnMut(&PhotonBatch)) {
         let mut batch = PhotonBatch::new(scene.grid.bins);
-        batch.rng = crate::rng::BatchRng::from_seed(seed);
-        let mut ledger = BatchLedger::default();
-        let mut emitted = vec![0.0; scene.grid.bins];
-        for _ in 0..n / 10_000 {
+        let mut exits = ExitBatch::default();
+        let chunk = 10_000u64;
+        for c in 0..n as u64 / chunk {
+            let first = (seed << 32) + c * chunk;
             batch.clear();
-            emit(&mut batch, scene, 10_000, 1.0, &mut ledger, &mut emitted);
+            exits.reset(scene.grid.bins, first, chunk, 256);
+            emit(&mut batch, scene, first..first + chunk, 1.0, &mut exits);
             each(&batch);
         }
     }

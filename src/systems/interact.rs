@@ -25,23 +25,25 @@ enum Outcome {
     Absorbed,
 }
 
-/// Scatter or re-emit every collided photon.
+/// Scatter or re-emit every collided photon (`ledgers`: the batch's ledger per photon).
 pub fn interact(
     batch: &mut PhotonBatch,
     scene: &Scene,
-    ledger: &mut BatchLedger,
+    ledgers: &mut [BatchLedger],
     scratch: &mut Vec<f64>,
 ) {
     scratch.resize(batch.bins, 0.0);
     for i in 0..batch.len() {
         if batch.fate[i] == Fate::Collided {
+            let ledger = &mut ledgers[batch.photon[i] as usize];
             collide(batch, i, scene, ledger, scratch);
         }
     }
 }
 
 /// The collision of photon `i`: choose the outcome by the estimator, give the survivor its
-/// new direction, then play roulette (`scratch` holds `bins` values).
+/// new direction, then play roulette; booked in the photon's `ledger` (`scratch` holds
+/// `bins` values).
 #[inline]
 pub fn collide(
     batch: &mut PhotonBatch,
@@ -67,10 +69,10 @@ pub fn collide(
         Outcome::Scattered if mono => {
             let k = batch.bin[i] as usize;
             m.phase
-                .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng)
+                .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng[i])
         }
         Outcome::Scattered => scatter_direction_for_spectrum(batch, i, m, ledger, scratch),
-        Outcome::Fluoresced => sample_isotropic(&mut batch.rng),
+        Outcome::Fluoresced => sample_isotropic(&mut batch.rng[i]),
     };
     batch.scatters[i] += 1;
     batch.events[i] += 1;
@@ -79,7 +81,7 @@ pub fn collide(
         batch.initial_weight[i],
         batch.events[i],
         &scene.run,
-        &mut batch.rng,
+        &mut batch.rng[i],
         ledger,
     );
 }
@@ -94,7 +96,7 @@ fn analog_outcome(
     ledger: &mut BatchLedger,
 ) -> Outcome {
     let k = batch.bin[i] as usize;
-    let u = batch.rng.uniform();
+    let u = batch.rng[i].uniform();
     let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
     if u < a {
         return Outcome::Scattered;
@@ -122,7 +124,7 @@ fn fluoresce_in_bin(
 ) {
     let nb = batch.bins;
     let k = batch.bin[i] as usize;
-    let j = fl.sample_emission_bin(k, batch.rng.uniform());
+    let j = fl.sample_emission_bin(k, batch.rng[i].uniform());
     let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
     let w = batch.weight[i];
     ledger[LedgerTerm::Heat] += w * (1.0 - factor);
@@ -157,7 +159,7 @@ fn split_outcome(
         return Outcome::Absorbed;
     }
     batch.weight[i] = w * kept;
-    if batch.rng.uniform() * kept < s_pow {
+    if batch.rng[i].uniform() * kept < s_pow {
         scale_by(row, &m.scatter_albedo, 1.0 / s_pow);
         Outcome::Scattered
     } else {
@@ -204,7 +206,7 @@ fn scatter_direction_for_spectrum(
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     let (dir, f) =
         m.phase
-            .sample_direction_for_spectrum(batch.dir[i], row, scratch, &mut batch.rng);
+            .sample_direction_for_spectrum(batch.dir[i], row, scratch, &mut batch.rng[i]);
     let w = batch.weight[i];
     if f >= 1.0 {
         ledger[LedgerTerm::ReweightGained] += w * (f - 1.0);
@@ -257,9 +259,18 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
     /// `n` collided photons in bin `k` inside the slab.
     fn collided(scene: &Scene, k: usize, n: usize, seed: u64) -> PhotonBatch {
         let mut b = PhotonBatch::new(scene.grid.bins);
-        b.rng = crate::rng::BatchRng::from_seed(seed);
-        for _ in 0..n {
-            let i = b.push(DVec3::new(0.0, 0.0, 0.5), DVec3::NEG_Z, 1.0, k as u16, 1);
+        for p in 0..n as u64 {
+            // every photon books into ledger row 0
+            let rng = crate::rng::BatchRng::for_photon(seed, p);
+            let i = b.push(
+                DVec3::new(0.0, 0.0, 0.5),
+                DVec3::NEG_Z,
+                1.0,
+                k as u16,
+                1,
+                0,
+                rng,
+            );
             b.row_mut(i)[k] = 1.0;
             b.fate[i] = Fate::Collided;
         }
@@ -276,7 +287,12 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
             let n = 100_000;
             let mut b = collided(&scene, k, n, 40 + t as u64);
             let mut ledger = BatchLedger::default();
-            interact(&mut b, &scene, &mut ledger, &mut Vec::new());
+            interact(
+                &mut b,
+                &scene,
+                std::slice::from_mut(&mut ledger),
+                &mut Vec::new(),
+            );
             for i in 0..n {
                 let j = b.bin[i] as usize;
                 // weight times QY lambda_k / lambda_j, exactly (Stokes)
@@ -308,7 +324,12 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         let k = 3;
         let mut b = collided(&scene, k, 100, 50);
         let mut ledger = BatchLedger::default();
-        interact(&mut b, &scene, &mut ledger, &mut Vec::new());
+        interact(
+            &mut b,
+            &scene,
+            std::slice::from_mut(&mut ledger),
+            &mut Vec::new(),
+        );
         let e = fl.energy_total[k];
         for i in 0..b.len() {
             assert!((b.weight[i] - e).abs() < 1e-14);

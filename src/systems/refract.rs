@@ -52,17 +52,17 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
         batch.initial_weight[i],
         batch.events[i],
         &scene.run,
-        &mut batch.rng,
-        &mut exits.ledger,
+        &mut batch.rng[i],
+        &mut exits.ledgers[batch.photon[i] as usize],
     );
 }
 
 /// Nothing ahead: the packet leaves the scene, recorded as an escape.
 fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let w = batch.weight[i];
-    exits.ledger[LedgerTerm::Escaped] += w;
-    exits.ledger[LedgerTerm::EscapedPhotons] +=
-        super::photon_rate(w, batch.row(i), &scene.lambda_nm);
+    let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+    ledger[LedgerTerm::Escaped] += w;
+    ledger[LedgerTerm::EscapedPhotons] += super::photon_rate(w, batch.row(i), &scene.lambda_nm);
     record_exit(batch, i, ExitKind::Escape, batch.dir[i], exits);
     batch.fate[i] = Fate::Dead;
 }
@@ -79,7 +79,7 @@ fn fresnel_choice(
     normal: DVec3,
 ) -> Option<DVec3> {
     let r = fresnel_unpolarised(cos_i, n1, n2);
-    if batch.rng.uniform() < r {
+    if batch.rng[i].uniform() < r {
         None
     } else {
         snell(batch.dir[i], normal, n1 / n2)
@@ -144,7 +144,7 @@ fn strike_surface(
         kept += *x;
     }
     let w = batch.weight[i];
-    exits.ledger[LedgerTerm::Absorbed] += w * (1.0 - kept);
+    exits.ledgers[batch.photon[i] as usize][LedgerTerm::Absorbed] += w * (1.0 - kept);
     if !(kept > 0.0) {
         batch.weight[i] = 0.0;
         batch.fate[i] = Fate::Dead;
@@ -159,7 +159,7 @@ fn strike_surface(
     batch.dir[i] = match s.reflection {
         ReflectionKind::Diffuse => {
             batch.scatters[i] += 1;
-            sample_lambertian(normal, &mut batch.rng)
+            sample_lambertian(normal, &mut batch.rng[i])
         }
         ReflectionKind::Specular => reflect(d, normal),
     };
@@ -170,6 +170,7 @@ fn strike_surface(
 fn record_exit(batch: &PhotonBatch, i: usize, kind: ExitKind, dir: DVec3, exits: &mut ExitBatch) {
     exits.push(
         kind,
+        batch.photon[i],
         batch.pos[i],
         dir,
         batch.scatters[i] > 0,
@@ -218,11 +219,19 @@ refractive_index = 1.5
     /// up from inside) or entering it (travelling down from the world).
     fn at_top(cos_i: f64, leaving: bool, seed: u64) -> PhotonBatch {
         let mut b = PhotonBatch::new(1);
-        b.rng = crate::rng::BatchRng::from_seed(seed);
         let sin_i = (1.0 - cos_i * cos_i).sqrt();
         let d = DVec3::new(sin_i, 0.0, if leaving { cos_i } else { -cos_i });
-        for _ in 0..N {
-            let i = b.push(DVec3::new(0.0, 0.0, 1.0), d, 1.0, 0, leaving as u16);
+        for p in 0..N {
+            let rng = crate::rng::BatchRng::for_photon(seed, p as u64);
+            let i = b.push(
+                DVec3::new(0.0, 0.0, 1.0),
+                d,
+                1.0,
+                0,
+                leaving as u16,
+                p as u32,
+                rng,
+            );
             b.row_mut(i)[0] = 1.0;
             b.fate[i] = Fate::AtInterface;
             b.hit[i] = if leaving {
@@ -252,7 +261,7 @@ refractive_index = 1.5
                 let mut b = at_top(cos_i, leaving, 60 + a as u64 + 10 * leaving as u64);
                 let d_in = b.dir[0];
                 let mut exits = ExitBatch::default();
-                exits.clear(1);
+                exits.reset(1, 0, N as u64, 256);
                 refract(&mut b, &scene, &mut exits);
                 let r = fresnel_unpolarised(cos_i, n1, n2);
                 let mut reflected = 0.0;

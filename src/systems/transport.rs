@@ -51,16 +51,17 @@ pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hi
     best
 }
 
-/// Move every propagating photon to its collision or boundary.
-pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger) {
+/// Move every propagating photon to its collision or boundary (`ledgers`: the batch's
+/// ledger per photon).
+pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLedger]) {
     for i in 0..batch.len() {
         if batch.fate[i] == Fate::Propagating {
-            hop(batch, i, scene, ledger);
+            hop(batch, i, scene, &mut ledgers[batch.photon[i] as usize]);
         }
     }
 }
 
-/// One free flight of photon `i` (MCML's hop).
+/// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
 #[inline]
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
     let nb = batch.bins;
@@ -93,7 +94,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             dot(row, &m.mu_t_per_mm)
         };
         let t = if mu_bar > 0.0 {
-            -batch.rng.uniform_open0().ln() / mu_bar
+            -batch.rng[i].uniform_open0().ln() / mu_bar
         } else {
             f64::INFINITY
         };

@@ -1,6 +1,7 @@
 //! Figures: power and XYZ summed over sets of blocks (a detector, the central zone), kept
-//! per batch group so that derived quantities (xy, d, ratios) get standard errors by the
-//! jackknife over groups. Group of a batch = batch_id mod FIGURE_GROUPS: deterministic.
+//! per group of statistical blocks so that derived quantities (xy, d, ratios) get standard
+//! errors by the jackknife over groups. Group of a block = block_id mod FIGURE_GROUPS:
+//! deterministic, and independent of the engine's batches.
 
 use serde::Serialize;
 
@@ -68,12 +69,12 @@ impl FigureGroups {
         }
     }
 
-    pub fn add(&mut self, batch_id: u64, photons: u64, batch_values: &[f64], unit: f64) {
+    pub fn add(&mut self, block_id: u64, photons: u64, block_values: &[f64], unit: f64) {
         self.unit = unit;
-        let g = (batch_id % FIGURE_GROUPS as u64) as usize;
+        let g = (block_id % FIGURE_GROUPS as u64) as usize;
         self.photons[g] += photons;
         let w = self.figures * COMPONENTS;
-        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(batch_values) {
+        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(block_values) {
             *a += super::fixed::to_fixed(*b, unit);
         }
     }

@@ -1,7 +1,11 @@
-//! Batch tallies and run totals. A batch bins its exits into a sparse scratch tally; the run
-//! adds each batch in batch order: sum x_b and sum x_b^2 / n_b, so the variance of a total
-//! over N photons is N / (B - 1) * (sum x_b^2 / n_b - (sum x_b)^2 / N), exact for unequal
-//! batch sizes (x_b has mean n_b mu and variance n_b sigma^2).
+//! Block tallies and run totals. The statistical unit is a block of photons fixed by photon
+//! index (photons kK..(k+1)K of the run, K = `block_photons`), not the engine's batch: a
+//! batch bins its exits block by block, photon by photon, into a sparse scratch tally, and
+//! the run adds each block: sum x_b and sum x_b^2 / n_b, so the variance of a total over N
+//! photons is N / (B - 1) * (sum x_b^2 / n_b - (sum x_b)^2 / N), exact for unequal block
+//! sizes (x_b has mean n_b mu and variance n_b sigma^2). With per-photon random streams the
+//! blocks, and so the tally, are the same bit for bit whatever the engine, thread count or
+//! batch size (any multiple of K).
 
 use super::figures::{FigureGroups, COMPONENTS};
 use super::fixed::{from_fixed, to_fixed, FixedScale};
@@ -79,7 +83,18 @@ pub const LEDGER_TERMS: [&str; LEDGER_LEN] = {
     names
 };
 
-/// One batch's binned exits: dense cells, with the list of touched blocks so that adding it
+/// Photons per statistical block at most; a block never spans two batches.
+pub const MAX_BLOCK_PHOTONS: u64 = 256;
+
+/// Photons per statistical block for batches of `batch_size`: the largest power of two that
+/// divides the batch size, up to `MAX_BLOCK_PHOTONS` (256 for any batch size that is a
+/// multiple of 256, so such runs block alike). The tally header's batch size fixes it.
+pub fn block_photons(batch_size: u32) -> u64 {
+    assert!(batch_size > 0, "a batch holds photons");
+    (1u64 << batch_size.trailing_zeros()).min(MAX_BLOCK_PHOTONS)
+}
+
+/// One block's binned exits: dense cells, with the list of touched blocks so that adding it
 /// to the run costs what the batch touched, not the whole layout.
 #[derive(Clone, Debug)]
 pub struct BatchTally {
@@ -89,8 +104,9 @@ pub struct BatchTally {
     is_touched: Vec<bool>,
     pub ledger: BatchLedger,
     pub photons: u64,
-    pub batch_id: u64,
-    /// [figure][component] sums of this batch.
+    /// The block's index in the run (its first photon / `block_photons`).
+    pub block_id: u64,
+    /// [figure][component] sums of this block.
     pub figure_values: Vec<f64>,
 }
 
@@ -103,7 +119,7 @@ impl BatchTally {
             is_touched: vec![false; blocks],
             ledger: BatchLedger::default(),
             photons: 0,
-            batch_id: 0,
+            block_id: 0,
             figure_values: vec![0.0; figures * COMPONENTS],
         }
     }
@@ -130,7 +146,7 @@ impl BatchTally {
         }
     }
 
-    /// Zero what was touched, ready for the next batch.
+    /// Zero what was touched, ready for the next block.
     pub fn reset(&mut self) {
         for &b in &self.touched {
             let b = b as usize;
@@ -151,7 +167,7 @@ pub struct Estimate {
     pub std_error: f64,
 }
 
-/// Run totals over batches, in exact fixed point (see `fixed`).
+/// Run totals over statistical blocks, in exact fixed point (see `fixed`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunTally {
     pub bins: usize,
@@ -161,7 +177,8 @@ pub struct RunTally {
     pub ledger_sum: [i128; LEDGER_LEN],
     pub ledger_sum_sq_per_n: [i128; LEDGER_LEN],
     pub photons: u64,
-    pub batches: u64,
+    /// Statistical blocks added.
+    pub blocks: u64,
     /// The batches this tally holds, as sorted disjoint half-open ranges.
     pub batch_ranges: Vec<(u64, u64)>,
     pub figures: FigureGroups,
@@ -186,14 +203,14 @@ impl RunTally {
             ledger_sum: [0; LEDGER_LEN],
             ledger_sum_sq_per_n: [0; LEDGER_LEN],
             photons: 0,
-            batches: 0,
+            blocks: 0,
             batch_ranges: Vec::new(),
             figures: FigureGroups::new(figures),
         }
     }
 
-    /// Add one batch.
-    pub fn add_batch(&mut self, b: &BatchTally) {
+    /// Add one statistical block.
+    pub fn add_block(&mut self, b: &BatchTally) {
         let n = b.photons.max(1) as f64;
         let (u, u2) = (self.scale.power_w, self.scale.power_sq);
         for &blk in &b.touched {
@@ -210,17 +227,21 @@ impl RunTally {
             self.ledger_sum_sq_per_n[i] += to_fixed(x * x / n, u2);
         }
         self.figures
-            .add(b.batch_id, b.photons, &b.figure_values, self.scale.power_w);
+            .add(b.block_id, b.photons, &b.figure_values, self.scale.power_w);
         self.photons += b.photons;
-        self.batches += 1;
-        insert_range(&mut self.batch_ranges, (b.batch_id, b.batch_id + 1))
+        self.blocks += 1;
+    }
+
+    /// Note that batch `batch_id` is complete (its blocks added).
+    pub fn record_batch(&mut self, batch_id: u64) {
+        insert_range(&mut self.batch_ranges, (batch_id, batch_id + 1))
             .expect("a batch is added once");
     }
 
     fn estimate(&self, sum: f64, sum_sq_per_n: f64) -> Estimate {
         let n = self.photons as f64;
-        let var = if self.batches > 1 && n > 0.0 {
-            (n / (self.batches - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
+        let var = if self.blocks > 1 && n > 0.0 {
+            (n / (self.blocks - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
         } else {
             f64::NAN
         };
@@ -299,7 +320,7 @@ impl RunTally {
         }
         self.figures.merge(&o.figures);
         self.photons += o.photons;
-        self.batches += o.batches;
+        self.blocks += o.blocks;
         Ok(())
     }
 }
@@ -340,11 +361,12 @@ mod tests {
         let mut b = BatchTally::new(1, 1, 0);
         for bid in 0..batches {
             b.reset();
-            b.batch_id = bid;
+            b.block_id = bid;
             b.photons = per_batch;
             let hits = (0..per_batch).filter(|_| rng.uniform() < p).count() as f64;
             b.add(0, &[hits]);
-            run.add_batch(&b);
+            run.add_block(&b);
+            run.record_batch(bid);
         }
         let e = run.cell(0);
         let n = (per_batch * batches) as f64;

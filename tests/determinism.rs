@@ -1,0 +1,37 @@
+//! Per-photon random streams: on every validation case the scalar and pipeline engines give
+//! one tally, bit for bit, at a cheap photon count (two batch sizes, two thread counts).
+
+mod common;
+use fluoray::cli::run::{load_scene, trace, Engine};
+
+#[test]
+fn both_engines_give_one_digest_on_every_validation_case() {
+    let dir = common::configs().join("validation");
+    let mut cases: Vec<_> = std::fs::read_dir(&dir)
+        .expect("configs/validation")
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 10, "{} cases", cases.len());
+    for case in &cases {
+        let mut digests = Vec::new();
+        for batch_size in [256, 1024] {
+            let ov = vec![
+                "run.photons=3000".to_string(),
+                format!("run.batch_size={batch_size}"),
+            ];
+            let scene = load_scene(case, &ov).unwrap_or_else(|e| panic!("{}: {e}", case.display()));
+            for (engine, threads) in [(Engine::Pipeline, 2), (Engine::Scalar, 1)] {
+                let t = trace(&scene, threads, engine, false).tally;
+                assert_eq!(t.photons, 3000, "{}", case.display());
+                digests.push(fluoray::tally::tally_digest(&t));
+            }
+        }
+        assert!(
+            digests.iter().all(|d| *d == digests[0]),
+            "{}: {digests:?}",
+            case.display()
+        );
+    }
+}
