@@ -48,10 +48,12 @@ fn fluoray(args: &[&str]) -> i32 {
 
 fn case_dir(reference: f64, figure: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
+    // 40000 photons: R = 0.04 has standard error 0.001, so the wrong reference 0.05 is
+    // about 10 standard errors away and fails for any seed
     let text = format!(
         r#"
 [run]
-photons = 4000
+photons = 40000
 [grid]
 lo_nm = 500.0
 hi_nm = 510.0
