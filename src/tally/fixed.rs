@@ -42,7 +42,29 @@ impl FixedScale {
 #[inline]
 pub fn to_fixed(x: f64, unit: f64) -> i128 {
     debug_assert!(x.is_finite(), "tallied a non-finite value");
-    (x / unit).round() as i128
+    round_to_i128(x / unit)
+}
+
+/// `v.round() as i128`, without the library calls for the common case: at 2^52 and above
+/// an f64 is already an integer, its mantissa shifted by its exponent (the tally's sums
+/// mostly live there, at 2^60 to 2^100 units).
+#[inline]
+fn round_to_i128(v: f64) -> i128 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let a = v.abs();
+    if !(a >= TWO_52) || a >= 8.507_059_173_023_462e37 {
+        // small values (and NaN, and 2^126 up to saturation): the plain conversion
+        return v.round() as i128;
+    }
+    let bits = v.to_bits();
+    let shift = ((bits >> 52) & 0x7ff) as u32 - 1075;
+    let mantissa = ((bits & ((1u64 << 52) - 1)) | (1u64 << 52)) as i128;
+    let magnitude = mantissa << shift;
+    if v < 0.0 {
+        -magnitude
+    } else {
+        magnitude
+    }
 }
 
 #[inline]
@@ -59,6 +81,32 @@ mod tests {
         assert_eq!(TWO_M100, 2f64.powi(-100));
         assert_eq!(TWO_M90, 2f64.powi(-90));
         assert_eq!(TWO_M20, 2f64.powi(-20));
+    }
+
+    #[test]
+    fn fast_rounding_matches_the_plain_conversion() {
+        let mut rng = crate::rng::BatchRng::from_seed(9);
+        let mut check = |v: f64| assert_eq!(round_to_i128(v), v.round() as i128, "{v:e}");
+        for e in -4..130 {
+            for _ in 0..200 {
+                let v = (1.0 + rng.uniform()) * 2f64.powi(e);
+                check(v);
+                check(-v);
+            }
+        }
+        for v in [
+            0.0,
+            0.5,
+            1.5,
+            2.5,
+            -2.5,
+            4503599627370495.5,
+            4503599627370496.0,
+            1e300,
+        ] {
+            check(v);
+            check(-v);
+        }
     }
 
     #[test]
