@@ -86,7 +86,7 @@ mod tests {
     #[test]
     fn fast_rounding_matches_the_plain_conversion() {
         let mut rng = crate::rng::BatchRng::from_seed(9);
-        let mut check = |v: f64| assert_eq!(round_to_i128(v), v.round() as i128, "{v:e}");
+        let check = |v: f64| assert_eq!(round_to_i128(v), v.round() as i128, "{v:e}");
         for e in -4..130 {
             for _ in 0..200 {
                 let v = (1.0 + rng.uniform()) * 2f64.powi(e);
