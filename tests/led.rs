@@ -1,6 +1,7 @@
-//! The white LED (physics.md section 7): the ledger closes, photon number is conserved when
-//! nothing absorbs, the bare die shows its blue square, phosphor moves the colour to
-//! yellow, and results do not depend on the engine, the thread count or the batch size.
+//! The white LED (docs/model.md, the white LED): the ledger closes, photon number is
+//! conserved when nothing absorbs, the bare die shows its blue square, phosphor moves the
+//! colour to yellow, and results do not depend on the engine, the thread count or the batch
+//! size.
 
 mod common;
 use common::*;

@@ -1,4 +1,4 @@
-//! Emission (physics.md section 3): pick a source by power, a start point, a direction and
+//! Emission (docs/model.md, emission): pick a source by power, a start point, a direction and
 //! a spectrum; every packet carries (total power) / (packets in the run).
 
 use crate::config::Estimator;

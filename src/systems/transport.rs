@@ -1,4 +1,4 @@
-//! Transport (physics.md section 4): free flight to a collision or to the next boundary.
+//! Transport (docs/model.md, free flight): free flight to a collision or to the next boundary.
 //! A polychromatic packet samples its distance with its mean extinction mu_bar and every bin
 //! is reweighted exactly (unbiased); the net weight change is booked as reweighting.
 
