@@ -1,4 +1,4 @@
-//! Transport (physics.md section 4): free flight to a collision or to the next boundary.
+//! Transport (docs/model.md, free flight): free flight to a collision or to the next boundary.
 //! A polychromatic packet samples its distance with its mean extinction mu_bar and every bin
 //! is reweighted exactly (unbiased); the net weight change is booked as reweighting.
 
@@ -8,6 +8,7 @@ use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, Hit, PhotonBatch};
 use crate::scene::Scene;
 use crate::spectrum::kernels::{attenuate, dot};
+use crate::tally::LedgerTerm;
 use glam::DVec3;
 
 /// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
@@ -50,22 +51,23 @@ pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hi
     best
 }
 
-/// Move every propagating photon to its collision or boundary.
-pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledger: &mut BatchLedger) {
+/// Move every propagating photon to its collision or boundary (`ledgers`: the batch's
+/// ledger per photon).
+pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLedger]) {
     for i in 0..batch.len() {
         if batch.fate[i] == Fate::Propagating {
-            hop(batch, i, scene, ledger);
+            hop(batch, i, scene, &mut ledgers[batch.photon[i] as usize]);
         }
     }
 }
 
-/// One free flight of photon `i` (MCML's hop).
+/// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
 #[inline]
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     {
-        ledger.segments += 1.0;
+        ledger[LedgerTerm::Segments] += 1.0;
         let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
         let (dist, hit) = next_boundary(scene, region, p, d);
         let m = &scene.media[region as usize];
@@ -92,7 +94,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             dot(row, &m.mu_t_per_mm)
         };
         let t = if mu_bar > 0.0 {
-            -batch.rng.uniform_open0().ln() / mu_bar
+            -batch.rng[i].uniform_open0().ln() / mu_bar
         } else {
             f64::INFINITY
         };
@@ -124,9 +126,9 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             }
         }
         if sum >= 1.0 {
-            ledger.reweight_gained_w += w * (sum - 1.0);
+            ledger[LedgerTerm::ReweightGained] += w * (sum - 1.0);
         } else {
-            ledger.reweight_lost_w += w * (1.0 - sum);
+            ledger[LedgerTerm::ReweightLost] += w * (1.0 - sum);
         }
         batch.weight[i] = w * sum;
         if sum <= 0.0 {

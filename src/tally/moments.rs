@@ -1,7 +1,11 @@
-//! Batch tallies and run totals. A batch bins its exits into a sparse scratch tally; the run
-//! adds each batch in batch order: sum x_b and sum x_b^2 / n_b, so the variance of a total
-//! over N photons is N / (B - 1) * (sum x_b^2 / n_b - (sum x_b)^2 / N), exact for unequal
-//! batch sizes (x_b has mean n_b mu and variance n_b sigma^2).
+//! Block tallies and run totals. The statistical unit is a block of photons fixed by photon
+//! index (photons kK..(k+1)K of the run, K = `block_photons`), not the engine's batch: a
+//! batch bins its exits block by block, photon by photon, into a sparse scratch tally, and
+//! the run adds each block: sum x_b and sum x_b^2 / n_b, so the variance of a total over N
+//! photons is N / (B - 1) * (sum x_b^2 / n_b - (sum x_b)^2 / N), exact for unequal block
+//! sizes (x_b has mean n_b mu and variance n_b sigma^2). With per-photon random streams the
+//! blocks, and so the tally, are the same bit for bit whatever the engine, thread count or
+//! batch size (any multiple of K).
 
 use super::figures::{FigureGroups, COMPONENTS};
 use super::fixed::{from_fixed, to_fixed, FixedScale};
@@ -9,78 +13,88 @@ use crate::photon::exits::BatchLedger;
 use serde::Deserialize;
 use serde::Serialize;
 
-/// Names of the ledger's scalar terms, in storage order.
-pub const LEDGER_TERMS: [&str; 13] = [
-    "emitted_w",
-    "escaped_w",
-    "absorbed_w",
-    "heat_w",
-    "roulette_killed_w",
-    "roulette_gained_w",
-    "lost_w",
-    "reweight_gained_w",
-    "reweight_lost_w",
-    "emitted_photons_per_s",
-    "escaped_photons_per_s",
-    "collisions",
-    "segments",
-];
+/// Define the ledger's terms once: variant, stored name and unit, in storage order. The
+/// enum, `LedgerTerm::ALL`, the names and the units all come from this one list.
+macro_rules! ledger_terms {
+    ($($term:ident => $name:literal, $unit:ident;)*) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum LedgerTerm {
+            $($term,)*
+        }
 
+        impl LedgerTerm {
+            /// Every term, in storage order.
+            pub const ALL: [LedgerTerm; LEDGER_LEN] = [$(LedgerTerm::$term,)*];
+
+            /// The term's name in summaries and validation cases.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(LedgerTerm::$term => $name,)*
+                }
+            }
+
+            pub const fn unit(self) -> LedgerUnit {
+                match self {
+                    $(LedgerTerm::$term => LedgerUnit::$unit,)*
+                }
+            }
+        }
+    };
+}
+
+/// Number of ledger terms.
+pub const LEDGER_LEN: usize = 13;
+
+/// What a ledger term counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LedgerTerm {
-    Emitted = 0,
-    Escaped,
-    Absorbed,
-    Heat,
-    RouletteKilled,
-    RouletteGained,
-    Lost,
-    ReweightGained,
-    ReweightLost,
-    EmittedPhotons,
-    EscapedPhotons,
-    Collisions,
-    Segments,
+pub enum LedgerUnit {
+    /// Power, W: the terms of the energy balance.
+    Power,
+    /// Photon rate, photons/s.
+    PhotonRate,
+    /// Events (segments, collisions).
+    Count,
 }
 
-impl LedgerTerm {
-    /// Every term, in storage order (`LEDGER_TERMS` names them).
-    pub const ALL: [LedgerTerm; 13] = [
-        LedgerTerm::Emitted,
-        LedgerTerm::Escaped,
-        LedgerTerm::Absorbed,
-        LedgerTerm::Heat,
-        LedgerTerm::RouletteKilled,
-        LedgerTerm::RouletteGained,
-        LedgerTerm::Lost,
-        LedgerTerm::ReweightGained,
-        LedgerTerm::ReweightLost,
-        LedgerTerm::EmittedPhotons,
-        LedgerTerm::EscapedPhotons,
-        LedgerTerm::Collisions,
-        LedgerTerm::Segments,
-    ];
+ledger_terms! {
+    Emitted => "emitted_w", Power;
+    Escaped => "escaped_w", Power;
+    Absorbed => "absorbed_w", Power;
+    Heat => "heat_w", Power;
+    RouletteKilled => "roulette_killed_w", Power;
+    RouletteGained => "roulette_gained_w", Power;
+    Lost => "lost_w", Power;
+    ReweightGained => "reweight_gained_w", Power;
+    ReweightLost => "reweight_lost_w", Power;
+    EmittedPhotons => "emitted_photons_per_s", PhotonRate;
+    EscapedPhotons => "escaped_photons_per_s", PhotonRate;
+    Collisions => "collisions", Count;
+    Segments => "segments", Count;
 }
 
-fn ledger_values(l: &BatchLedger) -> [f64; 13] {
-    [
-        l.emitted_w,
-        l.escaped_w,
-        l.absorbed_w,
-        l.heat_w,
-        l.roulette_killed_w,
-        l.roulette_gained_w,
-        l.lost_w,
-        l.reweight_gained_w,
-        l.reweight_lost_w,
-        l.emitted_photons,
-        l.escaped_photons,
-        l.collisions,
-        l.segments,
-    ]
+/// Names of the ledger's terms, in storage order.
+pub const LEDGER_TERMS: [&str; LEDGER_LEN] = {
+    let mut names = [""; LEDGER_LEN];
+    let mut i = 0;
+    while i < LEDGER_LEN {
+        names[i] = LedgerTerm::ALL[i].name();
+        i += 1;
+    }
+    names
+};
+
+/// Photons per statistical block at most; a block never spans two batches.
+pub const MAX_BLOCK_PHOTONS: u64 = 256;
+
+/// Photons per statistical block for batches of `batch_size`: the largest power of two that
+/// divides the batch size, up to `MAX_BLOCK_PHOTONS` (256 for any batch size that is a
+/// multiple of 256, so such runs block alike). The tally header's batch size fixes it.
+pub fn block_photons(batch_size: u32) -> u64 {
+    assert!(batch_size > 0, "a batch holds photons");
+    (1u64 << batch_size.trailing_zeros()).min(MAX_BLOCK_PHOTONS)
 }
 
-/// One batch's binned exits: dense cells, with the list of touched blocks so that adding it
+/// One block's binned exits: dense cells, with the list of touched blocks so that adding it
 /// to the run costs what the batch touched, not the whole layout.
 #[derive(Clone, Debug)]
 pub struct BatchTally {
@@ -90,8 +104,9 @@ pub struct BatchTally {
     is_touched: Vec<bool>,
     pub ledger: BatchLedger,
     pub photons: u64,
-    pub batch_id: u64,
-    /// [figure][component] sums of this batch.
+    /// The block's index in the run (its first photon / `block_photons`).
+    pub block_id: u64,
+    /// [figure][component] sums of this block.
     pub figure_values: Vec<f64>,
 }
 
@@ -104,7 +119,7 @@ impl BatchTally {
             is_touched: vec![false; blocks],
             ledger: BatchLedger::default(),
             photons: 0,
-            batch_id: 0,
+            block_id: 0,
             figure_values: vec![0.0; figures * COMPONENTS],
         }
     }
@@ -131,7 +146,7 @@ impl BatchTally {
         }
     }
 
-    /// Zero what was touched, ready for the next batch.
+    /// Zero what was touched, ready for the next block.
     pub fn reset(&mut self) {
         for &b in &self.touched {
             let b = b as usize;
@@ -152,28 +167,29 @@ pub struct Estimate {
     pub std_error: f64,
 }
 
-/// Run totals over batches, in exact fixed point (see `fixed`).
+/// Run totals over statistical blocks, in exact fixed point (see `fixed`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunTally {
     pub bins: usize,
     pub scale: FixedScale,
     pub sum: Vec<i128>,
     pub sum_sq_per_n: Vec<i128>,
-    pub ledger_sum: [i128; 13],
-    pub ledger_sum_sq_per_n: [i128; 13],
+    pub ledger_sum: [i128; LEDGER_LEN],
+    pub ledger_sum_sq_per_n: [i128; LEDGER_LEN],
     pub photons: u64,
-    pub batches: u64,
+    /// Statistical blocks added.
+    pub blocks: u64,
     /// The batches this tally holds, as sorted disjoint half-open ranges.
     pub batch_ranges: Vec<(u64, u64)>,
     pub figures: FigureGroups,
 }
 
-/// Which unit each ledger term uses.
+/// The fixed-point units (of the value and of its square) of ledger term `i`.
 fn ledger_units(s: &FixedScale, i: usize) -> (f64, f64) {
-    match i {
-        0..=8 => (s.power_w, s.power_sq),
-        9 | 10 => (s.photons, s.photons_sq),
-        _ => (s.count, s.count_sq),
+    match LedgerTerm::ALL[i].unit() {
+        LedgerUnit::Power => (s.power_w, s.power_sq),
+        LedgerUnit::PhotonRate => (s.photons, s.photons_sq),
+        LedgerUnit::Count => (s.count, s.count_sq),
     }
 }
 
@@ -184,17 +200,17 @@ impl RunTally {
             scale,
             sum: vec![0; bins * blocks],
             sum_sq_per_n: vec![0; bins * blocks],
-            ledger_sum: [0; 13],
-            ledger_sum_sq_per_n: [0; 13],
+            ledger_sum: [0; LEDGER_LEN],
+            ledger_sum_sq_per_n: [0; LEDGER_LEN],
             photons: 0,
-            batches: 0,
+            blocks: 0,
             batch_ranges: Vec::new(),
             figures: FigureGroups::new(figures),
         }
     }
 
-    /// Add one batch.
-    pub fn add_batch(&mut self, b: &BatchTally) {
+    /// Add one statistical block.
+    pub fn add_block(&mut self, b: &BatchTally) {
         let n = b.photons.max(1) as f64;
         let (u, u2) = (self.scale.power_w, self.scale.power_sq);
         for &blk in &b.touched {
@@ -205,23 +221,27 @@ impl RunTally {
                 self.sum_sq_per_n[i] += to_fixed(x * x / n, u2);
             }
         }
-        for (i, x) in ledger_values(&b.ledger).iter().enumerate() {
+        for (i, x) in b.ledger.values().iter().enumerate() {
             let (u, u2) = ledger_units(&self.scale, i);
             self.ledger_sum[i] += to_fixed(*x, u);
             self.ledger_sum_sq_per_n[i] += to_fixed(x * x / n, u2);
         }
         self.figures
-            .add(b.batch_id, b.photons, &b.figure_values, self.scale.power_w);
+            .add(b.block_id, b.photons, &b.figure_values, self.scale.power_w);
         self.photons += b.photons;
-        self.batches += 1;
-        insert_range(&mut self.batch_ranges, (b.batch_id, b.batch_id + 1))
+        self.blocks += 1;
+    }
+
+    /// Note that batch `batch_id` is complete (its blocks added).
+    pub fn record_batch(&mut self, batch_id: u64) {
+        insert_range(&mut self.batch_ranges, (batch_id, batch_id + 1))
             .expect("a batch is added once");
     }
 
     fn estimate(&self, sum: f64, sum_sq_per_n: f64) -> Estimate {
         let n = self.photons as f64;
-        let var = if self.batches > 1 && n > 0.0 {
-            (n / (self.batches - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
+        let var = if self.blocks > 1 && n > 0.0 {
+            (n / (self.blocks - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
         } else {
             f64::NAN
         };
@@ -294,13 +314,13 @@ impl RunTally {
         for (a, b) in self.sum_sq_per_n.iter_mut().zip(&o.sum_sq_per_n) {
             *a += b;
         }
-        for i in 0..13 {
+        for i in 0..LEDGER_LEN {
             self.ledger_sum[i] += o.ledger_sum[i];
             self.ledger_sum_sq_per_n[i] += o.ledger_sum_sq_per_n[i];
         }
         self.figures.merge(&o.figures);
         self.photons += o.photons;
-        self.batches += o.batches;
+        self.blocks += o.blocks;
         Ok(())
     }
 }
@@ -341,11 +361,12 @@ mod tests {
         let mut b = BatchTally::new(1, 1, 0);
         for bid in 0..batches {
             b.reset();
-            b.batch_id = bid;
+            b.block_id = bid;
             b.photons = per_batch;
             let hits = (0..per_batch).filter(|_| rng.uniform() < p).count() as f64;
             b.add(0, &[hits]);
-            run.add_batch(&b);
+            run.add_block(&b);
+            run.record_batch(bid);
         }
         let e = run.cell(0);
         let n = (per_batch * batches) as f64;
