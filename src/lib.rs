@@ -7,10 +7,10 @@
 //! ```text
 //! config (TOML) -> scene::load (validated, immutable: grid, media, geometry, detectors)
 //!   -> engine::trace: [emission] --chan--> [transport workers x N] --chan--> [detection]
-//!        batch b, stream f(seed, b)   wavefront loop per batch:      bins exits into
-//!                                       transport (free flight)      tallies with
-//!                                       particle interaction         per-batch moments
-//!                                       interface refraction         (in batch order)
+//!        photon i: stream (seed, i)   wavefront loop per batch:      bins exits into
+//!                                       transport (free flight)      tallies with moments
+//!                                       particle interaction         over fixed blocks of
+//!                                       interface refraction         photons (by index)
 //!                                       roulette, compaction
 //!   -> report (summary.json, PNG map, CSV spectra)
 //! ```

@@ -1,4 +1,4 @@
-//! Whole runs against known answers (issue 2): Beer-Lambert, Fresnel, the critical angle,
+//! Whole runs against known answers: Beer-Lambert, Fresnel, the critical angle,
 //! Lambert's law of the emitter, isotropic re-emission, and what the LED must show.
 //! Tolerances are |z| < 4 from the estimator's own standard error, with fixed seeds.
 

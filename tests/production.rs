@@ -1,4 +1,4 @@
-//! Production runs (issue 6): shards merged equal one run bit for bit, merge refuses bad
+//! Production runs: shards merged equal one run bit for bit, merge refuses bad
 //! inputs with exit code 2, SIGINT leaves a tally that `report` reads and `--resume`
 //! finishes to the uninterrupted result, and `kill -9` loses at most one checkpoint interval.
 

@@ -1,4 +1,4 @@
-//! Scene features the validation cases need (issue 3), and their input errors: semi-infinite
+//! Scene features the validation cases need, and their input errors: semi-infinite
 //! slabs, rectangle sources facing -z, escape_hemisphere detectors with direct and diffuse
 //! parts, media given by coefficients. Errors name the field and the reason.
 

@@ -1,4 +1,4 @@
-//! The validation suite (issue 3) as a test: every case of configs/validation/ at reduced
+//! The validation suite as a test: every case of configs/validation/ at reduced
 //! photon counts. Tolerances come from each run's own standard errors (|z| <= 4) or are
 //! exact to rounding, so fewer photons widen the error bars, not the rules. Also: a wrong
 //! reference fails the command (exit 1), a bad case or expectation is bad input (exit 2).

@@ -90,7 +90,7 @@ impl Default for RunConfig {
     }
 }
 
-/// The two spectral estimators of physics.md section 1.
+/// The two spectral estimators of docs/model.md, "The two estimators".
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Estimator {

@@ -1,6 +1,6 @@
 //! Strongly wavelength-dependent extinction under the polychromatic estimator. A packet
 //! samples its free flight with its mean mu_bar and each bin is reweighted by
-//! (mu_k / mu_bar) exp(-(mu_k - mu_bar) t) (physics.md section 4): unbiased, but where mu_k
+//! (mu_k / mu_bar) exp(-(mu_k - mu_bar) t) (docs/model.md, "Free flight and the polychromatic reweighting"): unbiased, but where mu_k
 //! spans a wide range over the packet's bins the factors spread, one path's weight is
 //! carried by a few bins, and the variance grows (the importance-sampling weight problem).
 //! Two checks:

@@ -1,5 +1,5 @@
 //! Spectral lines narrower than a bin: a packet's spectrum is power per fixed bin
-//! (physics.md section 2), so a line of FWHM below about two bin widths is represented by
+//! (docs/model.md, "Spectral grid and power per bin"), so a line of FWHM below about two bin widths is represented by
 //! one or two bins. Everything evaluated at bin centres or as bin averages (extinction,
 //! yield, the colour-matching functions) is then wrong by the curvature across the bin:
 //! a binning error in colour and flux that no photon count removes. Checked for the

@@ -1,4 +1,4 @@
-//! Dense packing: the suspension model (physics.md section 5, mu_s = N Q_sca pi a^2 with
+//! Dense packing: the suspension model (docs/model.md, "Particle optics": mu_s = N Q_sca pi a^2 with
 //! N = c / (4/3 pi a^3)) assumes independent scattering, each grain in the far field of the
 //! others with uncorrelated positions. Two criteria are usual in the literature:
 //! - volume fraction: independent scattering is commonly taken as safe below about 0.1 and

@@ -1,5 +1,5 @@
 //! The photon yield matrix `Y[k][j]`: photons emitted in bin j per photon absorbed in bin k
-//! (physics.md section 5). Built from a CSV excitation-emission matrix or from a parametric
+//! (docs/model.md, "The yield matrix"). Built from a CSV excitation-emission matrix or from a parametric
 //! Ce:YAG-like model; checked for the Stokes rule and QY <= 1.
 
 use crate::config::ParametricYield;

@@ -1,5 +1,5 @@
 //! Optical properties of a medium per spectral bin: extinction and how a collision splits
-//! into scattering, phosphor absorption and binder absorption (physics.md section 5), plus
+//! into scattering, phosphor absorption and binder absorption (docs/model.md, "Medium coefficients"), plus
 //! the phase function and the grains' optics.
 
 pub mod particles;

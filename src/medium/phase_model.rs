@@ -1,4 +1,4 @@
-//! The phase function a medium scatters with (physics.md section 5): one Henyey-Greenstein
+//! The phase function a medium scatters with (docs/model.md, "Phase functions"): one Henyey-Greenstein
 //! lobe shared by every bin (grey: the direction does not touch the spectrum), or one
 //! tabulated Mie phase function per bin.
 //!

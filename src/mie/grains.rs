@@ -431,7 +431,7 @@ mod tests {
         assert!(build(&spec).unwrap_err().0.contains("k = -0.001"));
     }
 
-    /// Issue 4, item 5: the LED's tables (64 bins, 15 um grains) in under 1 s on one core.
+    /// Speed target: LED's tables (64 bins, 15 um grains) in under 1 s on one core.
     /// A timing, so ignored by default: `cargo test --release -- --ignored led_tables`.
     #[test]
     #[ignore]

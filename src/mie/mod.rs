@@ -1,4 +1,4 @@
-//! Mie optics of the grains (physics.md section 5): from what a user can measure about a
+//! Mie optics of the grains (docs/model.md, "Particle optics"): from what a user can measure about a
 //! phosphor powder (grain size and its spread, refractive index, absorption) to what the
 //! transport needs per spectral bin (cross sections, asymmetry, a sampled phase function).
 //!

@@ -74,7 +74,7 @@ pub struct Scene {
     /// Sorted by descending priority (the first hit among coplanar surfaces wins).
     pub surfaces: Vec<OpaqueSurface>,
     pub sources: Vec<Source>,
-    /// Cumulative source powers normalised to 1 (physics.md eq. 3).
+    /// Cumulative source powers normalised to 1 (docs/model.md, "Sources and emission").
     pub source_cdf: Vec<f64>,
     pub total_power_w: f64,
     pub layout: TallyLayout,

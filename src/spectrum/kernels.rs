@@ -245,7 +245,7 @@ mod tests {
     }
 }
 
-/// Free-flight reweighting of a packet (physics.md section 4), in place:
+/// Free-flight reweighting of a packet (docs/model.md, "Free flight and the polychromatic reweighting"), in place:
 /// s_k <- s_k exp(-(mu_k - mu_bar) step) (times mu_k / mu_bar at a collision); returns the
 /// new sum of s. Vectorised with the branch-free `exp_lanes`.
 #[inline]

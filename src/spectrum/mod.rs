@@ -1,4 +1,4 @@
-//! Spectra on one fixed-bin grid (physics.md section 2): the grid, tabulated input
+//! Spectra on one fixed-bin grid (docs/model.md, "Spectral grid and power per bin"): the grid, tabulated input
 //! (two-column CSV), and power-conserving resampling of densities onto bins.
 
 pub mod grid;

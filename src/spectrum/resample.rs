@@ -1,4 +1,4 @@
-//! Resampling onto the grid (physics.md section 2): a density phi(lambda) becomes power
+//! Resampling onto the grid (docs/model.md, "Spectral grid and power per bin"): a density phi(lambda) becomes power
 //! per bin, the integral of its piecewise-linear interpolant over the bin, so total power
 //! is conserved; a coefficient (mu_a, reflectance) becomes its bin average.
 

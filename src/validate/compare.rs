@@ -1,4 +1,4 @@
-//! The two spectral estimators (physics.md section 1) estimate the same quantities, so on one
+//! The two spectral estimators (docs/model.md, "The two estimators") estimate the same quantities, so on one
 //! scene they must agree within their combined standard errors: every figure's power and
 //! chromaticity, the central zone's xy and d, and the exit spectra bin by bin. A group of K
 //! values (a spectrum) is judged at the false-alarm rate of one |z| <= max_abs_z test, by

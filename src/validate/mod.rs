@@ -1,4 +1,4 @@
-//! Validation (issue 3): canonical scenes with known answers, and the two estimators that
+//! Validation: canonical scenes with known answers, and the two estimators that
 //! must agree. A case is a normal scene file under `configs/validation/` that also states,
 //! in `[expect.NAME]` tables, what its run must measure: the quantity, the reference value
 //! and its source, and the tolerance rule (`|z| <= 4` from the estimator's own standard

@@ -13,7 +13,7 @@
 # Environment: PHOTONS (default 20000), SHARDS (4), FLUORAY (a built binary; default: cargo
 # build --release, then target/release/fluoray), KEEP=1 keeps the work directory,
 # FLUORAY_SKIP_SLURM=1 skips the test (exit 0).
-# See ../shared/docs/slurm-single-node.md for the setup this follows.
+# See docs/architecture.md, "Testing on a one-node Slurm cluster", for the setup this follows.
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -160,7 +160,7 @@ CPUS=$(nproc)
 mkdir -p /etc/slurm
 cat >"$CONF" <<EOC
 $MARK
-# A one-node cluster on localhost (see ../shared/docs/slurm-single-node.md).
+# A one-node cluster on localhost (see docs/architecture.md, "Testing on a one-node Slurm cluster").
 ClusterName=localcluster
 SlurmctldHost=localhost
 SlurmUser=root
