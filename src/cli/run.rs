@@ -97,15 +97,16 @@ impl Engine {
 /// Collect `--photons`, `--seed`, `--estimator` as overrides so they are validated like the
 /// file's own values.
 pub fn overrides(a: &RunArgs) -> Vec<String> {
+    use crate::config::overrides::flag_override;
     let mut o = a.set.clone();
     if let Some(p) = a.photons {
-        o.push(format!("run.photons={p}"));
+        o.push(flag_override("--photons", p));
     }
     if let Some(s) = a.seed {
-        o.push(format!("run.seed={s}"));
+        o.push(flag_override("--seed", s));
     }
     if let Some(e) = &a.estimator {
-        o.push(format!("run.estimator=\"{e}\""));
+        o.push(flag_override("--estimator", e));
     }
     o
 }

@@ -34,12 +34,13 @@ pub struct SweepArgs {
 
 /// `--photons`, `--seed` and `--set` as overrides.
 pub fn base_overrides(set: &[String], photons: Option<u64>, seed: Option<u64>) -> Vec<String> {
+    use crate::config::overrides::flag_override;
     let mut o = set.to_vec();
     if let Some(p) = photons {
-        o.push(format!("run.photons={p}"));
+        o.push(flag_override("--photons", p));
     }
     if let Some(s) = seed {
-        o.push(format!("run.seed={s}"));
+        o.push(flag_override("--seed", s));
     }
     o
 }

@@ -1,7 +1,9 @@
 //! Reading a scene file: TOML syntax and unknown fields are reported with line and column
-//! from the text; `--set` overrides are applied to the parsed tree and re-checked.
+//! from the text; `--set` overrides are applied to the parsed tree and re-checked, and a
+//! refusal names the override (or shorthand flag) that caused it. Config files are read
+//! with a size bound (`crate::io::read_config_text`).
 
-use super::overrides::apply_override;
+use super::overrides::{apply_override, describe, raw_value};
 use super::types::Config;
 use crate::error::Error;
 use serde::Deserialize;
@@ -21,9 +23,7 @@ pub struct LoadedConfig {
 
 /// Load `path` and apply `overrides` (each `dotted.path=value`).
 pub fn load_config(path: &Path, overrides: &[String]) -> Result<LoadedConfig, Error> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(format!("{file}: cannot read config: {e}")))?;
+    let text = crate::io::read_config_text(path).map_err(Error::input)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let name = path
         .file_stem()
@@ -41,19 +41,20 @@ pub fn load_config_text(
     overrides: &[String],
 ) -> Result<LoadedConfig, Error> {
     let file = path.display().to_string();
-    let mut tree: toml::Table =
+    let base: toml::Table =
         toml::from_str(text).map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
     // Deserialise once from text, so that unknown fields and wrong types get line/column.
     let _checked: Config =
         toml::from_str(text).map_err(|e| Error::input(format!("{file}: {e}")))?;
+    let mut tree = base.clone();
     for ov in overrides {
         apply_override(&mut tree, ov)
-            .map_err(|e| Error::input(format!("{file}: --set {ov}: {e}")))?;
+            .map_err(|e| Error::input(format!("{file}: {}: {e}", describe(ov))))?;
     }
     let resolved_toml =
         toml::to_string(&tree).map_err(|e| Error::runtime(format!("{file}: {e}")))?;
     let config = Config::deserialize(toml::Value::Table(tree))
-        .map_err(|e| Error::input(format!("{file}: after --set overrides: {e}")))?;
+        .map_err(|e| override_refusal(&file, &base, overrides, &e.to_string()))?;
     // data paths must keep working from any working directory (reports of tally files)
     let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
     Ok(LoadedConfig {
@@ -63,6 +64,37 @@ pub fn load_config_text(
         name: name.to_string(),
         resolved_toml,
     })
+}
+
+/// The refusal of overrides that make the file's valid config invalid: names the first
+/// override after which the config no longer reads (only computed on failure).
+fn override_refusal(file: &str, base: &toml::Table, overrides: &[String], error: &str) -> Error {
+    let mut tree = base.clone();
+    for ov in overrides {
+        if apply_override(&mut tree, ov).is_err() {
+            break;
+        }
+        if let Err(e) = Config::deserialize(toml::Value::Table(tree.clone())) {
+            return Error::input(format!(
+                "{file}: {}: {}{}",
+                describe(ov),
+                e.to_string().trim_end(),
+                integer_hint(raw_value(ov))
+            ));
+        }
+    }
+    Error::input(format!("{file}: after the overrides: {error}"))
+}
+
+/// Why a whole number became a string: TOML integers are i64.
+fn integer_hint(raw: &str) -> &'static str {
+    let digits = raw.strip_prefix(['+', '-']).unwrap_or(raw);
+    let whole = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+    if whole && raw.parse::<i64>().is_err() {
+        " (a whole number beyond 9223372036854775807 does not fit TOML's integers)"
+    } else {
+        ""
+    }
 }
 
 #[cfg(test)]
@@ -107,5 +139,61 @@ spectrum = { gaussian = { peak_nm = 450, fwhm_nm = 20 } }
         assert_eq!(c.config.source["beam"].power_w, Some(3.0));
         let e = load_config(f.path(), &["source.beam.powr_w=2".into()]).unwrap_err();
         assert!(e.to_string().contains("powr_w"), "{e}");
+    }
+
+    #[test]
+    fn a_seed_beyond_i64_loads_from_a_flag_a_set_and_the_file() {
+        use crate::config::overrides::flag_override;
+        let f = write(MINIMAL);
+        for ov in [
+            flag_override("--seed", u64::MAX),
+            "run.seed=18446744073709551615".to_string(),
+        ] {
+            let c = load_config(f.path(), &[ov.clone()]).unwrap();
+            assert_eq!(c.config.run.seed, u64::MAX, "{ov}");
+            // the resolved config (stored in tally files) reads back to the same seed
+            let again = load_config_text(&c.resolved_toml, f.path(), Path::new("."), "x", &[]);
+            assert_eq!(again.unwrap().config.run.seed, u64::MAX);
+        }
+        let g = write(&format!("[run]\nseed = \"18446744073709551615\"\n{MINIMAL}"));
+        assert_eq!(load_config(g.path(), &[]).unwrap().config.run.seed, u64::MAX);
+    }
+
+    #[test]
+    fn a_refused_flag_value_names_the_flag_not_set() {
+        use crate::config::overrides::flag_override;
+        let f = write(MINIMAL);
+        let e = load_config(f.path(), &[flag_override("--photons", u64::MAX)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--photons 18446744073709551615")
+                && e.contains("run.photons")
+                && e.contains("TOML's integers")
+                && !e.contains("--set"),
+            "{e}"
+        );
+        let e = load_config(
+            f.path(),
+            &["beam.power_w=2".into(), flag_override("--estimator", "fast")],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--estimator fast") && !e.contains("--set"), "{e}");
+    }
+
+    #[test]
+    fn an_unbounded_config_is_refused_by_kind_and_size() {
+        if Path::new("/dev/zero").exists() {
+            let e = load_config(Path::new("/dev/zero"), &[]).unwrap_err();
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().contains("/dev/zero"), "{e}");
+        }
+        let big = tempfile::NamedTempFile::new().unwrap();
+        big.as_file()
+            .set_len(crate::io::CONFIG_LIMIT_BYTES + 1)
+            .unwrap();
+        let e = load_config(big.path(), &[]).unwrap_err().to_string();
+        assert!(e.contains("limit of 16 MiB"), "{e}");
     }
 }

@@ -4,7 +4,9 @@
 //! (`overrides`).
 
 pub mod load;
+pub mod fields;
 pub mod overrides;
+pub mod seed;
 pub mod types;
 pub mod validation;
 

@@ -38,7 +38,8 @@ pub struct Config {
 pub struct RunConfig {
     #[serde(default = "default_photons")]
     pub photons: u64,
-    #[serde(default = "default_seed")]
+    /// Any u64; above i64::MAX written as a string of digits (TOML integers are i64).
+    #[serde(default = "default_seed", with = "super::seed")]
     pub seed: u64,
     #[serde(default)]
     pub estimator: Estimator,

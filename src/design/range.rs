@@ -4,6 +4,10 @@
 
 use crate::error::Error;
 
+/// Most values a sweep takes. Every value's scene is built before anything is traced, so
+/// the count must be bounded; 10000 values is far past any figure (the paper's has 13).
+pub const MAX_STEPS: usize = 10_000;
+
 /// `KEY=FROM:TO:STEPS`: `steps` equally spaced values from `from` to `to` inclusive.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct SweepRange {
@@ -67,14 +71,25 @@ impl SweepRange {
         };
         let from = number(flag, spec, "FROM", from)?;
         let to = number(flag, spec, "TO", to)?;
-        let steps: usize = steps.parse().map_err(|_| {
-            Error::input(format!(
-                "{flag} {spec}: STEPS '{steps}' is not a whole number"
-            ))
-        })?;
+        let steps_text = *steps;
+        let steps: usize = match steps.parse() {
+            Ok(n) => n,
+            // too many for usize is too many: refused below with the maximum
+            Err(e) if *e.kind() == std::num::IntErrorKind::PosOverflow => usize::MAX,
+            Err(_) => {
+                return Err(Error::input(format!(
+                    "{flag} {spec}: STEPS '{steps}' is not a whole number"
+                )))
+            }
+        };
         if steps < 2 {
             return Err(Error::input(format!(
                 "{flag} {spec}: STEPS must be at least 2, got {steps}"
+            )));
+        }
+        if steps > MAX_STEPS {
+            return Err(Error::input(format!(
+                "{flag} {spec}: STEPS must be at most {MAX_STEPS}, got {steps_text}"
             )));
         }
         if from == to {
@@ -154,12 +169,21 @@ mod tests {
             ("k=0:nan:3", "TO 'nan'"),
             ("k=0:1:2.5", "not a whole number"),
             ("k=0:1:1", "at least 2"),
+            ("k=0:0.2:10001", "at most 10000"),
+            ("k=0:0.2:100000000", "at most 10000"),
+            ("k=0:0.2:99999999999999999999999", "at most 10000"),
             ("k=1:1:3", "equal"),
         ] {
             let e = SweepRange::parse(spec).unwrap_err();
             assert!(e.to_string().contains(why), "{spec}: {e}");
             assert_eq!(e.exit_code(), 2);
         }
+    }
+
+    #[test]
+    fn the_largest_sweep_is_accepted() {
+        let r = SweepRange::parse(&format!("k=0:1:{MAX_STEPS}")).unwrap();
+        assert_eq!(r.values().len(), MAX_STEPS);
     }
 
     #[test]

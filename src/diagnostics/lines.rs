@@ -76,7 +76,7 @@ fn emission_fwhm(fl: &toml::Value, scene: &Scene) -> Option<f64> {
         return number(p.get("emission_fwhm_nm"));
     }
     let path = scene.config_dir.join(y.as_str()?);
-    eem_fwhm(&std::fs::read_to_string(path).ok()?)
+    eem_fwhm(&crate::io::read_data_text(&path).ok()?)
 }
 
 fn narrow(what: String, fwhm: f64, scene: &Scene) -> Option<Warning> {

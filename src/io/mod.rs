@@ -1,5 +1,13 @@
 //! File output that never leaves a partial file: write to a temporary file in the same
-//! directory, then rename over the target.
+//! directory, then rename over the target. Input files are read with a size bound
+//! (`bounded_read`).
+
+pub mod bounded_read;
+
+pub use bounded_read::{
+    read_bounded, read_config_text, read_data_text, read_text_bounded, CONFIG_LIMIT_BYTES,
+    DATA_LIMIT_BYTES,
+};
 
 use crate::error::Error;
 use std::io::Write;

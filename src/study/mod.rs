@@ -49,10 +49,7 @@ pub struct Base {
 impl Base {
     pub fn load(config: &Path, overrides: &[String]) -> Result<Self, Error> {
         let loaded = crate::config::load_config(config, overrides)?;
-        let tree =
-            toml::from_str(&std::fs::read_to_string(config).map_err(|e| {
-                Error::input(format!("{}: cannot read config: {e}", config.display()))
-            })?)
+        let tree = toml::from_str(&crate::io::read_config_text(config).map_err(Error::input)?)
             .map_err(|e| Error::input(format!("{}: invalid TOML: {e}", config.display())))?;
         Ok(Self {
             config: config.to_path_buf(),

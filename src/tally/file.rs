@@ -13,6 +13,8 @@ pub const MAGIC: &[u8; 8] = b"FLUORAYT";
 pub const FORMAT_VERSION: u32 = 1;
 const PREFIX: usize = 8 + 4 + 8;
 const SUFFIX: usize = 8;
+/// The largest tally file: the largest payload the decoder accepts, with prefix and checksum.
+const MAX_FILE_BYTES: u64 = (PREFIX + codec::DECODE_LIMIT + SUFFIX) as u64;
 
 /// What a tally is of: enough to check compatibility and to rebuild the scene for reports.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -153,10 +155,17 @@ impl TallyFile {
             return Err("format version 0 is not a valid version".into());
         }
         let len = u64::from_le_bytes(b[12..20].try_into().expect("8 bytes"));
-        let expect = (PREFIX + SUFFIX) as u64 + len;
-        if (b.len() as u64) < expect {
-            return Err(format!("truncated: {} bytes of {expect}", b.len()));
-        }
+        // checked: a corrupt length near 2^64 must read as truncation, not wrap around
+        let expect = match len.checked_add((PREFIX + SUFFIX) as u64) {
+            Some(n) if n <= b.len() as u64 => n,
+            _ => {
+                return Err(format!(
+                    "truncated: the header claims {len} bytes of payload, the file has {} bytes ({} of them header and checksum)",
+                    b.len(),
+                    PREFIX + SUFFIX
+                ))
+            }
+        };
         if (b.len() as u64) > expect {
             return Err(format!(
                 "{} bytes after the end of the tally",
@@ -225,8 +234,7 @@ impl TallyFile {
 
     /// Read and check; any failure is bad input naming the file (exit code 2).
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::input(format!("{}: cannot read tally: {e}", path.display())))?;
+        let bytes = crate::io::read_bounded(path, "tally", MAX_FILE_BYTES).map_err(Error::input)?;
         Self::from_bytes(&bytes).map_err(|e| Error::input(format!("{}: {e}", path.display())))
     }
 
