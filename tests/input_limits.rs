@@ -187,7 +187,10 @@ fn a_config_over_the_size_limit_is_refused_naming_the_limit() {
     let f = std::fs::File::create(&big).unwrap();
     f.set_len((16 << 20) + 1).unwrap(); // sparse: costs no disk
     let o = fluoray_bounded(&["run", big.to_str().unwrap()]);
-    refused(&o, &["big.toml", "config", "16777217 bytes", "limit of 16 MiB"]);
+    refused(
+        &o,
+        &["big.toml", "config", "16777217 bytes", "limit of 16 MiB"],
+    );
 }
 
 #[test]
@@ -221,6 +224,11 @@ fn a_tally_length_near_2_pow_64_reads_as_truncated() {
     let mut b = b.clone();
     b[12..20].copy_from_slice(&((3011421 - 28 - 1) as u64).to_le_bytes());
     std::fs::write(&path, &b).unwrap();
-    let o = fluoray(&["report", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = fluoray(&[
+        "report",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     refused(&o, &["huge.tally", "1 bytes after the end"]);
 }

@@ -55,7 +55,10 @@ fn fluoray_words(text: &str) -> Option<Vec<String>> {
     let rest = t
         .strip_prefix("fluoray ")
         .or_else(|| t.strip_prefix("cargo run --release -- "))
-        .or_else(|| t.strip_prefix("cargo run --release --").filter(|r| r.is_empty()))?;
+        .or_else(|| {
+            t.strip_prefix("cargo run --release --")
+                .filter(|r| r.is_empty())
+        })?;
     let mut words: Vec<String> = rest.split_whitespace().map(str::to_string).collect();
     if words.last().is_some_and(|w| w == "&") {
         words.pop();
@@ -128,8 +131,7 @@ fn pieces(text: &str) -> Vec<Piece> {
                 i += 1;
             }
             if lang.is_empty() || lang == "sh" || lang == "bash" {
-                let body: Vec<(usize, &str)> =
-                    (start..i).map(|k| (k + 1, lines[k])).collect();
+                let body: Vec<(usize, &str)> = (start..i).map(|k| (k + 1, lines[k])).collect();
                 out.push(Piece::Block(block_lines(&body)));
             }
         } else {
@@ -218,7 +220,9 @@ fn flags(words: &[String]) -> Vec<String> {
     words
         .iter()
         .map(|w| w.trim_start_matches(['[', '(']))
-        .filter(|w| w.starts_with('-') && w.len() > 1 && !w[1..].starts_with(|c: char| c.is_ascii_digit()))
+        .filter(|w| {
+            w.starts_with('-') && w.len() > 1 && !w[1..].starts_with(|c: char| c.is_ascii_digit())
+        })
         .map(|w| {
             w.split(['=', ']', ')', '|', ','])
                 .next()
@@ -363,7 +367,10 @@ fn extraction_finds_the_commands_the_readme_is_built_around() {
     let p = pieces(&readme());
     let s = scripts(&p);
     let has = |needle: &str| s.iter().any(|(_, script)| script.contains(needle));
-    assert!(has("fluoray run configs/led_white.toml --photons"), "{s:#?}");
+    assert!(
+        has("fluoray run configs/led_white.toml --photons"),
+        "{s:#?}"
+    );
     assert!(has("fluoray validate mcml_slab --photons"), "{s:#?}");
     assert!(has("--set die.reflectance=0.9"), "{s:#?}");
     assert!(has("fluoray merge out/led4/"), "{s:#?}");
@@ -373,10 +380,22 @@ fn extraction_finds_the_commands_the_readme_is_built_around() {
     // placeholders and loop variables are told apart
     let bound = ["k".to_string()];
     assert!(is_placeholder("$k/4", &[]) && !is_placeholder("$k/4", &bound));
-    for w in ["CONFIG", "FILE.tally", "K/N", "[--out", "DIR/<name>.tally", "..."] {
+    for w in [
+        "CONFIG",
+        "FILE.tally",
+        "K/N",
+        "[--out",
+        "DIR/<name>.tally",
+        "...",
+    ] {
         assert!(is_placeholder(w, &[]), "{w}");
     }
-    for w in ["configs/led_white.toml", "cct=5000", "--target", "0.3127,0.3290"] {
+    for w in [
+        "configs/led_white.toml",
+        "cct=5000",
+        "--target",
+        "0.3127,0.3290",
+    ] {
         assert!(!is_placeholder(w, &[]), "{w}");
     }
 }
@@ -407,7 +426,9 @@ fn every_concrete_command_runs() {
 fn a_wrong_flag_in_a_readme_command_would_be_caught() {
     let mut cache = BTreeMap::new();
     let bad = Shown {
-        words: ["run", "CONFIG", "[--photonz", "N]"].map(String::from).to_vec(),
+        words: ["run", "CONFIG", "[--photonz", "N]"]
+            .map(String::from)
+            .to_vec(),
         line: 0,
         bound: Vec::new(),
     };

@@ -149,14 +149,19 @@ spectrum = { gaussian = { peak_nm = 450, fwhm_nm = 20 } }
             flag_override("--seed", u64::MAX),
             "run.seed=18446744073709551615".to_string(),
         ] {
-            let c = load_config(f.path(), &[ov.clone()]).unwrap();
+            let c = load_config(f.path(), std::slice::from_ref(&ov)).unwrap();
             assert_eq!(c.config.run.seed, u64::MAX, "{ov}");
             // the resolved config (stored in tally files) reads back to the same seed
             let again = load_config_text(&c.resolved_toml, f.path(), Path::new("."), "x", &[]);
             assert_eq!(again.unwrap().config.run.seed, u64::MAX);
         }
-        let g = write(&format!("[run]\nseed = \"18446744073709551615\"\n{MINIMAL}"));
-        assert_eq!(load_config(g.path(), &[]).unwrap().config.run.seed, u64::MAX);
+        let g = write(&format!(
+            "[run]\nseed = \"18446744073709551615\"\n{MINIMAL}"
+        ));
+        assert_eq!(
+            load_config(g.path(), &[]).unwrap().config.run.seed,
+            u64::MAX
+        );
     }
 
     #[test]
@@ -175,11 +180,17 @@ spectrum = { gaussian = { peak_nm = 450, fwhm_nm = 20 } }
         );
         let e = load_config(
             f.path(),
-            &["beam.power_w=2".into(), flag_override("--estimator", "fast")],
+            &[
+                "beam.power_w=2".into(),
+                flag_override("--estimator", "fast"),
+            ],
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("--estimator fast") && !e.contains("--set"), "{e}");
+        assert!(
+            e.contains("--estimator fast") && !e.contains("--set"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -3,8 +3,8 @@
 //! everywhere (`deny_unknown_fields`), and any scalar can be overridden by its dotted path
 //! (`overrides`).
 
-pub mod load;
 pub mod fields;
+pub mod load;
 pub mod overrides;
 pub mod seed;
 pub mod types;

@@ -211,7 +211,11 @@ mod tests {
                 "{set}: {e}"
             );
         }
-        assert_eq!(t, SAME_NAME.parse::<toml::Table>().unwrap(), "nothing applied");
+        assert_eq!(
+            t,
+            SAME_NAME.parse::<toml::Table>().unwrap(),
+            "nothing applied"
+        );
     }
 
     #[test]

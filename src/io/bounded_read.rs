@@ -15,7 +15,7 @@ pub const DATA_LIMIT_BYTES: u64 = 256 << 20;
 
 /// `bytes` in the unit a person reads (the limits are whole MiB).
 fn size_text(bytes: u64) -> String {
-    if bytes >= 1 << 20 && bytes % (1 << 20) == 0 {
+    if bytes >= 1 << 20 && bytes.is_multiple_of(1 << 20) {
         format!("{} MiB", bytes >> 20)
     } else {
         format!("{bytes} bytes")
@@ -53,8 +53,7 @@ fn kind_of(t: std::fs::FileType) -> &'static str {
 /// are opened, so that a FIFO without a writer cannot block.
 pub fn read_bounded(path: &Path, what: &str, limit_bytes: u64) -> Result<Vec<u8>, String> {
     let shown = path.display();
-    let meta =
-        std::fs::metadata(path).map_err(|e| format!("{shown}: cannot read {what}: {e}"))?;
+    let meta = std::fs::metadata(path).map_err(|e| format!("{shown}: cannot read {what}: {e}"))?;
     if !meta.is_file() {
         return Err(format!(
             "{shown}: cannot read {what}: it is {}, and fluoray reads only regular files",
@@ -68,7 +67,8 @@ pub fn read_bounded(path: &Path, what: &str, limit_bytes: u64) -> Result<Vec<u8>
             meta.len()
         ));
     }
-    let file = std::fs::File::open(path).map_err(|e| format!("{shown}: cannot read {what}: {e}"))?;
+    let file =
+        std::fs::File::open(path).map_err(|e| format!("{shown}: cannot read {what}: {e}"))?;
     // one byte past the limit tells a file that grew since it was measured
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     file.take(limit_bytes + 1)
@@ -128,14 +128,20 @@ mod tests {
         assert!(e.contains("a directory"), "{e}");
         if Path::new("/dev/zero").exists() {
             let e = read_config_text(Path::new("/dev/zero")).unwrap_err();
-            assert!(e.contains("/dev/zero") && e.contains("character device"), "{e}");
+            assert!(
+                e.contains("/dev/zero") && e.contains("character device"),
+                "{e}"
+            );
         }
         let p = d.path().join("b.csv");
         std::fs::write(&p, b"450, 1\n\xff").unwrap();
         let e = read_data_text(&p).unwrap_err();
         assert!(e.contains("b.csv") && e.contains("offset 7"), "{e}");
         let e = read_data_text(&d.path().join("missing.csv")).unwrap_err();
-        assert!(e.contains("missing.csv") && e.contains("cannot read data file"), "{e}");
+        assert!(
+            e.contains("missing.csv") && e.contains("cannot read data file"),
+            "{e}"
+        );
     }
 
     #[test]
