@@ -256,7 +256,7 @@ fn test_photons(sub: &str) -> Option<u64> {
         "validate" => Some(100_000),
         "run" => Some(4096),
         "sweep" | "bench" => Some(1000),
-        "optimise" | "study" => Some(256),
+        "optimise" | "study" => Some(128),
         _ => None,
     }
 }

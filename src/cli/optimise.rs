@@ -68,7 +68,8 @@ pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
     };
     let settings = OptimiseSettings {
         photons: a.photons,
-        seeds: (0..a.seeds as u64).map(|k| first + k).collect(),
+        // seeds past 18446744073709551615 wrap to 0 (any u64 is a seed)
+        seeds: (0..a.seeds as u64).map(|k| first.wrapping_add(k)).collect(),
         scan_points: 9,
         tolerance,
         max_refine: 4,
