@@ -41,8 +41,16 @@ pub fn load_config_text(
     overrides: &[String],
 ) -> Result<LoadedConfig, Error> {
     let file = path.display().to_string();
-    let base: toml::Table =
-        toml::from_str(text).map_err(|e| Error::input(format!("{file}: invalid TOML: {e}")))?;
+    let base: toml::Table = toml::from_str(text).map_err(|e| {
+        let e = e.to_string();
+        // the one TOML limit users meet: integers are i64 (seeds are u64, see config::seed)
+        let hint = if e.contains("too large to fit") {
+            "TOML integers stop at 9223372036854775807 (a larger seed is written as a string of digits, seed = \"18446744073709551615\")\n"
+        } else {
+            ""
+        };
+        Error::input(format!("{file}: invalid TOML: {e}{hint}"))
+    })?;
     // Deserialise once from text, so that unknown fields and wrong types get line/column.
     let _checked: Config =
         toml::from_str(text).map_err(|e| Error::input(format!("{file}: {e}")))?;
@@ -161,6 +169,12 @@ spectrum = { gaussian = { peak_nm = 450, fwhm_nm = 20 } }
         assert_eq!(
             load_config(g.path(), &[]).unwrap().config.run.seed,
             u64::MAX
+        );
+        let bare = write(&format!("[run]\nseed = 18446744073709551615\n{MINIMAL}"));
+        let e = load_config(bare.path(), &[]).unwrap_err().to_string();
+        assert!(
+            e.contains("line 2") && e.contains("as a string of digits"),
+            "{e}"
         );
     }
 
