@@ -71,7 +71,8 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
     };
     let settings = OptimiseSettings {
         photons: req.photons,
-        seeds: (0..req.seeds as u64).map(|k| first + k).collect(),
+        // seeds past u64::MAX wrap to 0 (any u64 is a seed)
+        seeds: (0..req.seeds as u64).map(|k| first.wrapping_add(k)).collect(),
         scan_points: 9,
         tolerance,
         max_refine: 4,

@@ -23,12 +23,8 @@ impl YieldInput {
             YieldConfig::Parametric { .. } => None,
             YieldConfig::Csv(path) => {
                 let full = dir.join(path);
-                let text = std::fs::read_to_string(&full).map_err(|e| {
-                    FieldError::new(
-                        format!("{field}.yield_matrix"),
-                        format!("{}: cannot read: {e}", full.display()),
-                    )
-                })?;
+                let text = crate::io::read_data_text(&full)
+                    .map_err(|e| FieldError::new(format!("{field}.yield_matrix"), e))?;
                 Some((full, text))
             }
         };
