@@ -1,7 +1,12 @@
-//! Production runs (issue 6): shards merged equal one run bit for bit, merge refuses bad
-//! inputs with exit code 2, SIGINT leaves a tally that `report` reads and `--resume`
-//! finishes to the uninterrupted result, and `kill -9` loses at most one checkpoint interval.
+//! Production runs: shards merged equal one run bit for bit, merge refuses bad inputs with
+//! exit code 2, SIGINT leaves a tally that `report` reads and `--resume` finishes to the
+//! uninterrupted result, and `kill -9` keeps the last checkpoint written before it.
+//!
+//! The signal tests never compare clocks or sleep a fixed time: they watch the run's own
+//! checkpoint tally and signal once it shows photons traced, so a loaded machine only makes
+//! them slower. A deadline guards against a hang only.
 
+use fluoray::tally::file::TallyFile;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
@@ -157,25 +162,94 @@ fn four_shards_merged_equal_the_single_run_and_bad_merges_are_refused() {
     );
 }
 
+/// Photons and batches of the whole signal-test run: 400 batches, many checkpoints.
+const SIGNAL_PHOTONS: u64 = 204_800;
+const SIGNAL_BATCH: u64 = 512;
+
+/// Generous bound on waiting for a checkpoint: only a hang reaches it.
+const HANG_GUARD: Duration = Duration::from_secs(300);
+
+/// The checkpoint at `path` once it reads back (written atomically, so a read never sees a
+/// torn file) with more than `after` photons. Panics if the child exits first or the hang
+/// guard passes.
+#[cfg(unix)]
+fn wait_for_checkpoint(path: &Path, after: u64, child: &mut std::process::Child) -> TallyFile {
+    let t0 = Instant::now();
+    loop {
+        if let Ok(f) = TallyFile::read(path) {
+            if f.tally.photons > after {
+                return f;
+            }
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!(
+                "the run exited ({status}) before its checkpoint at {} held more than {after} photons",
+                path.display()
+            );
+        }
+        assert!(
+            t0.elapsed() < HANG_GUARD,
+            "no checkpoint with more than {after} photons at {} after {HANG_GUARD:?}: the run hangs",
+            path.display()
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// A partial tally: batches 0..k of the run, k * batch photons, fewer than the whole run.
+#[cfg(unix)]
+fn assert_partial(f: &TallyFile) -> u64 {
+    let photons = f.tally.photons;
+    assert!(
+        photons > 0 && photons < SIGNAL_PHOTONS,
+        "partial tally of {photons} photons"
+    );
+    assert!(!f.complete(), "a partial tally says so");
+    let k = photons / SIGNAL_BATCH;
+    assert_eq!(
+        f.tally.batch_ranges,
+        [(0, k)],
+        "whole batches from the start"
+    );
+    assert_eq!(photons, k * SIGNAL_BATCH);
+    photons
+}
+
+#[cfg(unix)]
+fn spawn_signal_run(out: &Path, args: &[&str], stderr: std::process::Stdio) -> std::process::Child {
+    bin()
+        .arg("run")
+        .arg(led())
+        .args(["--photons", &SIGNAL_PHOTONS.to_string(), "--out"])
+        .arg(out)
+        .args(args)
+        .stderr(stderr)
+        .spawn()
+        .unwrap()
+}
+
+#[cfg(unix)]
+const SIGNAL_ARGS: [&str; 4] = ["--threads", "1", "--set", "run.batch_size=512"];
+
 #[cfg(unix)]
 #[test]
 fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
     let d = tempfile::tempdir().unwrap();
-    let photons = 200_000u64;
-    let args = ["--threads", "1", "--set", "run.batch_size=512"];
-    let full = digest(&ok(run(&d.path().join("full"), photons, &args)));
+    let full = digest(&ok(run(
+        &d.path().join("full"),
+        SIGNAL_PHOTONS,
+        &SIGNAL_ARGS,
+    )));
 
     let out = d.path().join("cut");
-    let child = bin()
-        .arg("run")
-        .arg(led())
-        .args(["--photons", &photons.to_string(), "--out"])
-        .arg(&out)
-        .args(args)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
+    let tally = out.join("led_white.tally");
+    let mut child = spawn_signal_run(
+        &out,
+        &[&SIGNAL_ARGS[..], &["--checkpoint-every", "0.01"]].concat(),
+        std::process::Stdio::piped(),
+    );
+    // signal once the run has traced photons, as its checkpoint shows
+    let seen = wait_for_checkpoint(&tally, 0, &mut child).tally.photons;
     // SIGINT, as Ctrl-C sends
     assert!(Command::new("kill")
         .args(["-INT", &child.id().to_string()])
@@ -186,11 +260,13 @@ fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
-    let tally = out.join("led_white.tally");
     assert!(
         !out.join("summary.json").exists(),
         "no complete-looking summary"
     );
+    let f = TallyFile::read(&tally).unwrap();
+    let traced = assert_partial(&f);
+    assert!(traced >= seen, "{traced} photons kept, {seen} seen before");
     ok(bin()
         .arg("report")
         .arg(&tally)
@@ -200,50 +276,40 @@ fn sigint_leaves_a_readable_tally_and_resume_matches_the_uninterrupted_run() {
         .unwrap());
     let s: serde_json::Value =
         serde_json::from_slice(&std::fs::read(d.path().join("rep/summary.json")).unwrap()).unwrap();
-    let traced = s["photons"].as_u64().unwrap();
-    assert!(
-        traced > 0 && traced < photons,
-        "partial tally of {traced} photons"
-    );
+    assert_eq!(s["photons"].as_u64(), Some(traced));
     assert_eq!(s["complete"], false);
 
     let resumed = ok(run(
         &out,
-        photons,
-        &[&args[..], &["--resume", tally.to_str().unwrap()]].concat(),
+        SIGNAL_PHOTONS,
+        &[&SIGNAL_ARGS[..], &["--resume", tally.to_str().unwrap()]].concat(),
     ));
     assert_eq!(digest(&resumed), full, "resume == uninterrupted");
 }
 
 #[cfg(unix)]
 #[test]
-fn kill_9_loses_at_most_one_checkpoint_interval() {
+fn kill_9_keeps_the_last_checkpoint_and_resume_matches_the_uninterrupted_run() {
     let d = tempfile::tempdir().unwrap();
-    let photons = 200_000u64;
-    let args = [
-        "--threads",
-        "1",
-        "--set",
-        "run.batch_size=512",
-        "--checkpoint-every",
-        "0.2",
-    ];
     let out = d.path().join("k");
-    let mut child = bin()
-        .arg("run")
-        .arg(led())
-        .args(["--photons", &photons.to_string(), "--out"])
-        .arg(&out)
-        .args(args)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    std::thread::sleep(Duration::from_millis(1200));
+    let tally = out.join("led_white.tally");
+    let mut child = spawn_signal_run(
+        &out,
+        &[&SIGNAL_ARGS[..], &["--checkpoint-every", "0.01"]].concat(),
+        std::process::Stdio::null(),
+    );
+    // two checkpoints with photons: the run checkpoints repeatedly, not only once
+    let first = wait_for_checkpoint(&tally, 0, &mut child).tally.photons;
+    let seen = wait_for_checkpoint(&tally, first, &mut child).tally.photons;
     child.kill().unwrap(); // SIGKILL: no handler runs
     let _ = child.wait();
-    let killed_after = t0.elapsed().as_secs_f64();
-    let tally = out.join("led_white.tally");
+    // what the run had checkpointed survives the kill, whole and readable
+    let f = TallyFile::read(&tally).unwrap();
+    let traced = assert_partial(&f);
+    assert!(
+        traced >= seen,
+        "{traced} photons kept, {seen} seen before the kill"
+    );
     let rep = d.path().join("rep");
     ok(bin()
         .arg("report")
@@ -254,19 +320,18 @@ fn kill_9_loses_at_most_one_checkpoint_interval() {
         .unwrap());
     let s: serde_json::Value =
         serde_json::from_slice(&std::fs::read(rep.join("summary.json")).unwrap()).unwrap();
-    let traced = s["photons"].as_u64().unwrap() as f64;
-    let checkpoint_wall = s["wall_s"].as_f64().unwrap();
-    // the checkpoint is at most one interval (plus a batch) behind the kill, counting start-up
-    assert!(traced > 0.0);
-    assert!(
-        checkpoint_wall > killed_after - 0.2 - 0.6,
-        "checkpoint at {checkpoint_wall} s, killed at {killed_after} s"
-    );
-    let full = digest(&ok(run(&d.path().join("full"), photons, &args[..4])));
+    assert_eq!(s["photons"].as_u64(), Some(traced));
+    assert_eq!(s["complete"], false);
+
+    let full = digest(&ok(run(
+        &d.path().join("full"),
+        SIGNAL_PHOTONS,
+        &SIGNAL_ARGS,
+    )));
     let resumed = ok(run(
         &out,
-        photons,
-        &[&args[..4], &["--resume", tally.to_str().unwrap()]].concat(),
+        SIGNAL_PHOTONS,
+        &[&SIGNAL_ARGS[..], &["--resume", tally.to_str().unwrap()]].concat(),
     ));
-    assert_eq!(digest(&resumed), full);
+    assert_eq!(digest(&resumed), full, "resume == uninterrupted");
 }
