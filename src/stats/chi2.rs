@@ -76,30 +76,13 @@ pub fn chi2_test(
     }
 
     // Pooled cells as (first index, last index, observed, expected).
-    let mut groups: Vec<(usize, usize, f64, f64)> = Vec::new();
-    let mut open: Option<(usize, usize, f64, f64)> = None;
-    for (i, (&o, &e)) in observed.iter().zip(expected).enumerate() {
-        let g = match open {
-            Some((first, _, go, ge)) => (first, i, go + o, ge + e),
-            None => (i, i, o, e),
-        };
-        if g.3 >= min_expected {
-            groups.push(g);
-            open = None;
-        } else {
-            open = Some(g);
-        }
-    }
-    if let Some((_, last, go, ge)) = open {
-        match groups.last_mut() {
-            Some(prev) => {
-                prev.1 = last;
-                prev.2 += go;
-                prev.3 += ge;
-            }
-            None => groups.push((0, last, go, ge)),
-        }
-    }
+    let groups: Vec<(usize, usize, f64, f64)> = pool_cells(
+        observed.iter().zip(expected).map(|(&o, &e)| [o, e]),
+        min_expected,
+    )
+    .into_iter()
+    .map(|(first, last, [o, e])| (first, last, o, e))
+    .collect();
 
     let statistic: f64 = groups.iter().map(|&(_, _, o, e)| pearson_term(o, e)).sum();
     let dof = groups.len().saturating_sub(1);
@@ -147,6 +130,205 @@ pub fn chi2_test(
         expected.iter().sum::<f64>()
     );
 
+    Chi2Result {
+        statistic,
+        dof,
+        p_value,
+        passed,
+        table,
+    }
+}
+
+/// Cells pooled in order as (first index, last index, column sums), on column 1 (the
+/// expected count): adjacent cells merge until the pool expects at least `min_expected`; a
+/// trailing remainder that never does joins the last pool (see [`chi2_test`]).
+fn pool_cells<const N: usize>(
+    cells: impl Iterator<Item = [f64; N]>,
+    min_expected: f64,
+) -> Vec<(usize, usize, [f64; N])> {
+    let add = |a: [f64; N], b: [f64; N]| std::array::from_fn(|c| a[c] + b[c]);
+    let mut groups: Vec<(usize, usize, [f64; N])> = Vec::new();
+    let mut open: Option<(usize, usize, [f64; N])> = None;
+    for (i, v) in cells.enumerate() {
+        let g = match open {
+            Some((first, _, sums)) => (first, i, add(sums, v)),
+            None => (i, i, v),
+        };
+        if g.2[1] >= min_expected {
+            groups.push(g);
+            open = None;
+        } else {
+            open = Some(g);
+        }
+    }
+    if let Some((_, last, sums)) = open {
+        match groups.last_mut() {
+            Some(prev) => {
+                prev.1 = last;
+                prev.2 = add(prev.2, sums);
+            }
+            None => groups.push((0, last, sums)),
+        }
+    }
+    groups
+}
+
+/// A histogram of weighted samples: per bin the sum of the weights and of their squares, and
+/// the number of samples drawn (inside the bins or not).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WeightedHistogram {
+    pub weight: Vec<f64>,
+    pub weight_sq: Vec<f64>,
+    pub samples: u64,
+}
+
+/// Weighted counts of `(x, w)` samples in the bins of [`histogram`] (same edges rule: the
+/// last bin closed, outside samples and NaNs dropped but counted in `samples`).
+pub fn weighted_histogram(
+    samples: impl Iterator<Item = (f64, f64)>,
+    edges: &[f64],
+) -> WeightedHistogram {
+    let bins = edges.len().saturating_sub(1);
+    let mut h = WeightedHistogram {
+        weight: vec![0.0; bins],
+        weight_sq: vec![0.0; bins],
+        samples: 0,
+    };
+    for (x, w) in samples {
+        h.samples += 1;
+        if bins == 0 || !(edges[0]..=edges[bins]).contains(&x) {
+            continue;
+        }
+        let i = (edges.partition_point(|&e| e <= x) - 1).min(bins - 1);
+        h.weight[i] += w;
+        h.weight_sq[i] += w * w;
+    }
+    h
+}
+
+/// Chi-square test of a reweighting sampler: per cell, the sum of weights `O_i` of `n`
+/// samples against `E_i = n P_i`, where P is the distribution the weighted samples stand for.
+///
+/// Pearson's statistic assumes each sample adds 1 to one cell; with weights the cell sums are
+/// not multinomial. Their covariance is n (D - m m^T), with D_i = E[w^2 1_i] and
+/// m_i = E[w 1_i] = P_i; the statistic is its Mahalanobis form
+/// `r^T Sigma^-1 r` (r = O - E) over all pooled cells but one, asymptotically chi-square with
+/// (pooled cells - 1) degrees of freedom. n D_i is estimated as d_i = E_i S_i / O_i, with S_i
+/// the cell's sum of squared weights: the cell's mean squared weight per unit weight times
+/// the weight it should hold. (S_i alone moves with the cell's count, and r^2 / S_i then
+/// overstates the statistic, by most of a degree of freedom at a few hundred samples a cell.)
+/// By Sherman-Morrison the statistic is
+/// `sum r_i^2 / d_i + (sum r_i E_i / d_i)^2 / (n - sum E_i^2 / d_i)`.
+/// With unit weights d = E, and it is Pearson's statistic exactly. The left-out cell is the
+/// pool expecting most (it keeps the denominator, at least that pool's share of samples,
+/// well away from 0).
+///
+/// Pooling is on `E` as in [`chi2_test`]: for weights of order 1 that is pooling on counts.
+/// A cell expecting weight but holding no sample has an infinite statistic; a non-positive
+/// denominator (impossible in exact arithmetic) or non-finite input fails with a NaN p-value.
+pub fn chi2_test_weighted(
+    observed: &WeightedHistogram,
+    expected: &[f64],
+    min_expected: f64,
+    alpha: f64,
+    num_tests: usize,
+) -> Chi2Result {
+    assert_eq!(
+        observed.weight.len(),
+        expected.len(),
+        "chi2_test_weighted: observed and expected must have one entry per cell"
+    );
+    let threshold = -((-alpha).ln_1p() / num_tests.max(1) as f64).exp_m1();
+    let n = observed.samples as f64;
+    let fail = |why: String| Chi2Result {
+        statistic: f64::NAN,
+        dof: 0,
+        p_value: f64::NAN,
+        passed: false,
+        table: format!("weighted chi-square test FAILED: {why}\n"),
+    };
+    let invalid = observed
+        .weight
+        .iter()
+        .chain(&observed.weight_sq)
+        .chain(expected)
+        .any(|v| !v.is_finite())
+        || observed.weight_sq.iter().chain(expected).any(|&v| v < 0.0);
+    if invalid {
+        return fail(format!(
+            "non-finite weights or negative expected counts\nobserved = {observed:?}\nexpected = {expected:?}"
+        ));
+    }
+    let cells =
+        (0..expected.len()).map(|i| [observed.weight[i], expected[i], observed.weight_sq[i]]);
+    let groups = pool_cells(cells, min_expected);
+    let left_out = groups
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1 .2[1].total_cmp(&b.1 .2[1]))
+        .map_or(0, |(g, _)| g);
+    let (mut quad, mut cross, mut share) = (0.0, 0.0, 0.0);
+    for (g, &(_, _, [o, e, s])) in groups.iter().enumerate() {
+        if g == left_out {
+            continue;
+        }
+        let r = o - e;
+        // E[w^2 1_i] as E_i times the cell's mean squared weight per unit weight
+        let d = if o > 0.0 { e * s / o } else { 0.0 };
+        if d > 0.0 {
+            quad += r * r / d;
+            cross += r * e / d;
+            share += e * e / d;
+        } else if e > 0.0 || o != 0.0 {
+            quad = f64::INFINITY;
+        }
+    }
+    let denominator = n - share;
+    let dof = groups.len().saturating_sub(1);
+    if dof > 0 && denominator <= 0.0 {
+        return fail(format!(
+            "the cells' covariance is not positive definite (n - sum E^2/S = {denominator:e})"
+        ));
+    }
+    let statistic = quad + cross * cross / denominator;
+    let p_value = if dof == 0 {
+        f64::NAN
+    } else if statistic.is_infinite() {
+        0.0
+    } else {
+        chi2_upper_tail(statistic, dof as f64)
+    };
+    let passed = p_value > threshold;
+
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "weighted chi-square test {}: statistic = {statistic:.4}, dof = {dof}, p = {p_value:.4e}, \
+         threshold = {threshold:.4e} (alpha = {alpha}, {num_tests} test(s), Sidak), \
+         {n} samples, cells with expected < {min_expected} pooled",
+        if passed { "passed" } else { "FAILED" },
+    );
+    if dof == 0 {
+        let _ = writeln!(table, "fewer than two pooled cells: nothing to test");
+    }
+    let _ = writeln!(
+        table,
+        "{:>12} {:>14} {:>14} {:>14} {:>10}",
+        "cells", "sum w", "expected", "sum w^2", "z"
+    );
+    for (g, &(first, last, [o, e, s])) in groups.iter().enumerate() {
+        let cells = if first == last {
+            format!("{first}")
+        } else {
+            format!("{first}..={last}")
+        };
+        let z = (o - e) / (s - e * e / n).max(0.0).sqrt();
+        let mark = if g == left_out { " (left out)" } else { "" };
+        let _ = writeln!(
+            table,
+            "{cells:>12} {o:>14.1} {e:>14.2} {s:>14.1} {z:>10.2}{mark}"
+        );
+    }
     Chi2Result {
         statistic,
         dof,
@@ -466,5 +648,129 @@ mod tests {
             r.statistic, r.dof, r.p_value
         );
         assert!(!r.passed, "{}", r.table);
+    }
+
+    #[test]
+    fn weighted_statistic_is_pearsons_for_unit_weights() {
+        // unit weights: the Mahalanobis form is Pearson's statistic
+        let expected = [30.0, 50.0, 70.0, 50.0];
+        let observed = [36.0, 44.0, 75.0, 45.0];
+        let h = WeightedHistogram {
+            weight: observed.to_vec(),
+            weight_sq: observed.to_vec(),
+            samples: 200,
+        };
+        let w = chi2_test_weighted(&h, &expected, 5.0, 0.01, 1);
+        let p = chi2_test(&observed, &expected, 5.0, 0.01, 1);
+        assert_eq!(w.dof, p.dof);
+        assert!(
+            (w.statistic - p.statistic).abs() < 1e-12 * p.statistic,
+            "{} vs {}",
+            w.statistic,
+            p.statistic
+        );
+    }
+
+    /// Uniform samples weighted by 2x stand for the density 2x (CDF x^2).
+    fn linear_by_weights(
+        rng: &mut BatchRng,
+        n: usize,
+        edges: &[f64],
+        scale: f64,
+    ) -> WeightedHistogram {
+        weighted_histogram(
+            (0..n).map(|_| {
+                let x = rng.uniform();
+                (x, scale * 2.0 * x)
+            }),
+            edges,
+        )
+    }
+
+    #[test]
+    fn weighted_samples_of_the_right_density_pass() {
+        let mut rng = BatchRng::from_seed(31);
+        let n = 200_000;
+        let edges: Vec<f64> = (0..=50).map(|i| i as f64 / 50.0).collect();
+        let h = linear_by_weights(&mut rng, n, &edges, 1.0);
+        let exp = histogram_expected_from_cdf(&edges, |x| x * x, n as f64);
+        let r = chi2_test_weighted(&h, &exp, 5.0, 0.01, 1);
+        println!("weighted 2x: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+        // the first cell expects 8 (pooled with nothing): 50 cells, 49 dof
+        assert_eq!(r.dof, 49);
+    }
+
+    #[test]
+    fn weighted_statistic_follows_its_chi_square() {
+        // the mean of the statistic over independent repeats is its dof (chi-square mean),
+        // not dof + 1 as it would be if the one constraint were miscounted
+        let mut rng = BatchRng::from_seed(32);
+        let edges: Vec<f64> = (0..=10).map(|i| i as f64 / 10.0).collect();
+        let (reps, n) = (1000, 2000);
+        let exp = histogram_expected_from_cdf(&edges, |x| x * x, n as f64);
+        let stats: Vec<f64> = (0..reps)
+            .map(|_| {
+                chi2_test_weighted(
+                    &linear_by_weights(&mut rng, n, &edges, 1.0),
+                    &exp,
+                    5.0,
+                    0.01,
+                    1,
+                )
+            })
+            .map(|r| {
+                assert_eq!(r.dof, 9);
+                r.statistic
+            })
+            .collect();
+        let mean = stats.iter().sum::<f64>() / reps as f64;
+        let var = stats.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (reps - 1) as f64;
+        let se = (var / reps as f64).sqrt();
+        println!("mean statistic {mean:.3} +- {se:.3} (dof 9), variance {var:.2} (18)");
+        assert!((mean - 9.0).abs() < 4.0 * se, "{mean} +- {se}");
+        assert!(
+            (mean - 10.0).abs() > 4.0 * se,
+            "the test tells dof 9 from 10"
+        );
+    }
+
+    #[test]
+    fn wrong_weighted_densities_fail() {
+        let n = 200_000;
+        let edges: Vec<f64> = (0..=40).map(|i| i as f64 / 40.0).collect();
+        // a 5% tilt of the density the weights stand for: 2x (1 + k (2x - 1)) / (1 + k/3)
+        let k = 0.05;
+        let mut rng = BatchRng::from_seed(33);
+        let h = linear_by_weights(&mut rng, n, &edges, 1.0);
+        let exp = histogram_expected_from_cdf(
+            &edges,
+            |x| (x * x + k * (4.0 * x * x * x / 3.0 - x * x)) / (1.0 + k / 3.0),
+            n as f64,
+        );
+        let r = chi2_test_weighted(&h, &exp, 5.0, 0.01, 1);
+        println!(
+            "weighted 5% tilt: chi2 = {:.1}, p = {:.3e}",
+            r.statistic, r.p_value
+        );
+        assert!(!r.passed, "{}", r.table);
+        // weights 1% too large everywhere: the right shape, the wrong total, which Pearson's
+        // statistic (totals matched) cannot see
+        let mut rng = BatchRng::from_seed(34);
+        let h = linear_by_weights(&mut rng, n, &edges, 1.01);
+        let exp = histogram_expected_from_cdf(&edges, |x| x * x, n as f64);
+        let r = chi2_test_weighted(&h, &exp, 5.0, 0.01, 1);
+        println!(
+            "weights 1% high: chi2 = {:.1}, p = {:.3e}",
+            r.statistic, r.p_value
+        );
+        assert!(!r.passed, "{}", r.table);
+        // a cell expecting weight that holds no sample
+        let mut h = linear_by_weights(&mut rng, 1000, &edges, 1.0);
+        h.weight[20] = 0.0;
+        h.weight_sq[20] = 0.0;
+        let exp = histogram_expected_from_cdf(&edges, |x| x * x, 1000.0);
+        let r = chi2_test_weighted(&h, &exp, 5.0, 0.01, 1);
+        assert!(!r.passed && r.p_value == 0.0, "{}", r.table);
     }
 }
