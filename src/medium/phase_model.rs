@@ -233,4 +233,157 @@ mod tests {
             }
         }
     }
+
+    /// Edges in cos theta of equal probability under `cdf`, by bisection.
+    fn equal_probability_edges(cdf: &dyn Fn(f64) -> f64, cells: usize) -> Vec<f64> {
+        let mut edges = vec![-1.0];
+        for i in 1..cells {
+            let target = i as f64 / cells as f64;
+            let (mut lo, mut hi) = (-1.0, 1.0);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if cdf(mid) < target {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            if hi > *edges.last().unwrap() {
+                edges.push(hi);
+            }
+        }
+        edges.push(1.0);
+        edges
+    }
+
+    /// Weighted chi-square tests of the mixture sampler of `m` for a packet of spectrum `q`,
+    /// `cdfs[j]` being bin j's CDF of cos theta: per bin, cos theta weighted by that bin's
+    /// factor row_j f / q_j against the bin's own density; the same samples weighted for a
+    /// flat power spectrum (sum_j row_j f / q_j / bins) against the flat mixture of the
+    /// densities; and the azimuth, weighted for bin 0, against uniform. Returns the results.
+    fn mixture_chi2(
+        m: &PhaseModel,
+        q: &[f64],
+        cdfs: &[&dyn Fn(f64) -> f64],
+        seed: u64,
+        reweight: bool,
+    ) -> Vec<(String, crate::stats::chi2::Chi2Result)> {
+        use crate::stats::chi2::weighted_histogram;
+        use crate::stats::chi2::{chi2_test_weighted, histogram_expected_from_cdf};
+        let bins = q.len();
+        let n = 200_000;
+        let tests = bins + 2;
+        let mut rng = BatchRng::from_seed(seed);
+        let mut scratch = vec![0.0; bins];
+        // (cos theta, azimuth, per-bin factor)
+        let samples: Vec<(f64, f64, Vec<f64>)> = (0..n)
+            .map(|_| {
+                let mut row = q.to_vec();
+                let (d, f) =
+                    m.sample_direction_for_spectrum(DVec3::Z, &mut row, &mut scratch, &mut rng);
+                let w = (0..bins)
+                    .map(|j| if reweight { row[j] * f / q[j] } else { 1.0 })
+                    .collect();
+                (d.z, d.y.atan2(d.x).rem_euclid(2.0 * PI), w)
+            })
+            .collect();
+        let mut out = Vec::new();
+        for (j, cdf) in cdfs.iter().enumerate() {
+            let edges = equal_probability_edges(cdf, 40);
+            let h = weighted_histogram(samples.iter().map(|s| (s.0, s.2[j])), &edges);
+            let exp = histogram_expected_from_cdf(&edges, cdf, n as f64);
+            out.push((
+                format!("bin {j}"),
+                chi2_test_weighted(&h, &exp, 5.0, 0.01, tests),
+            ));
+        }
+        let flat = |c: f64| cdfs.iter().map(|cdf| cdf(c)).sum::<f64>() / bins as f64;
+        let edges = equal_probability_edges(&flat, 40);
+        let h = weighted_histogram(
+            samples
+                .iter()
+                .map(|s| (s.0, s.2.iter().sum::<f64>() / bins as f64)),
+            &edges,
+        );
+        let exp = histogram_expected_from_cdf(&edges, flat, n as f64);
+        out.push((
+            "flat-power mixture".into(),
+            chi2_test_weighted(&h, &exp, 5.0, 0.01, tests),
+        ));
+        let edges: Vec<f64> = (0..=36).map(|i| 2.0 * PI * i as f64 / 36.0).collect();
+        let h = weighted_histogram(samples.iter().map(|s| (s.1, s.2[0])), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |p| p / (2.0 * PI), n as f64);
+        out.push((
+            "azimuth, bin 0".into(),
+            chi2_test_weighted(&h, &exp, 5.0, 0.01, tests),
+        ));
+        for (name, r) in &out {
+            println!(
+                "{name}: chi2 = {:.1}, dof = {}, p = {:.4}",
+                r.statistic, r.dof, r.p_value
+            );
+        }
+        out
+    }
+
+    /// Three bins: tabulated HG 0.9, isotropic, tabulated HG -0.5.
+    fn three_tables() -> (PhaseModel, Vec<HenyeyGreenstein>) {
+        let cos = crate::mie::phase_table::cos_grid(50.0);
+        let lobes: Vec<HenyeyGreenstein> = [0.9, 0.0, -0.5]
+            .into_iter()
+            .map(|g| HenyeyGreenstein::new(g).unwrap())
+            .collect();
+        let rows: Vec<Vec<f64>> = lobes
+            .iter()
+            .map(|hg| cos.iter().map(|&c| hg.pdf(c)).collect())
+            .collect();
+        let set = PhaseTableSet::from_values(cos, &rows).unwrap();
+        (PhaseModel::Table(Arc::new(set)), lobes)
+    }
+
+    #[test]
+    fn table_mixture_passes_weighted_chi2_per_bin() {
+        let (m, _) = three_tables();
+        let PhaseModel::Table(t) = &m else { panic!() };
+        let c0 = |c: f64| t.cdf(0, c);
+        let c1 = |c: f64| t.cdf(1, c);
+        let c2 = |c: f64| t.cdf(2, c);
+        for (name, r) in mixture_chi2(&m, &[0.5, 0.3, 0.2], &[&c0, &c1, &c2], 21, true) {
+            assert!(r.passed, "{name}\n{}", r.table);
+        }
+    }
+
+    #[test]
+    fn hg_per_bin_mixture_passes_weighted_chi2_per_bin() {
+        let lobes: Vec<HenyeyGreenstein> = [0.9, -0.3, 0.4]
+            .into_iter()
+            .map(|g| HenyeyGreenstein::new(g).unwrap())
+            .collect();
+        let cdfs: Vec<Box<dyn Fn(f64) -> f64>> = lobes
+            .iter()
+            .map(|hg| {
+                let hg = hg.clone();
+                Box::new(move |c: f64| hg.cdf_cos(c)) as Box<dyn Fn(f64) -> f64>
+            })
+            .collect();
+        let refs: Vec<&dyn Fn(f64) -> f64> = cdfs.iter().map(|b| b.as_ref()).collect();
+        let m = PhaseModel::HgPerBin(Arc::new(lobes));
+        for (name, r) in mixture_chi2(&m, &[0.6, 0.1, 0.3], &refs, 22, true) {
+            assert!(r.passed, "{name}\n{}", r.table);
+        }
+    }
+
+    #[test]
+    fn mixture_without_reweighting_fails_weighted_chi2() {
+        // the test's power: samples of the mixture counted as if they were each bin's own
+        let (m, _) = three_tables();
+        let PhaseModel::Table(t) = &m else { panic!() };
+        let c0 = |c: f64| t.cdf(0, c);
+        let c1 = |c: f64| t.cdf(1, c);
+        let c2 = |c: f64| t.cdf(2, c);
+        let out = mixture_chi2(&m, &[0.5, 0.3, 0.2], &[&c0, &c1, &c2], 23, false);
+        for (name, r) in &out[..3] {
+            assert!(!r.passed, "{name}\n{}", r.table);
+        }
+    }
 }
