@@ -97,11 +97,19 @@ mod tests {
 
     #[test]
     fn planckian_spectra_give_their_own_temperature() {
-        for t in [3000.0, 4000.0, 6500.0] {
+        // The locus is computed by the same path as the stimulus, so the only error is the
+        // search's: it stops with the minimum inside a bracket of 1e-12 in ln T and returns
+        // its midpoint, |ln(CCT / T)| <= 5e-13 (measured: at most 2.2e-13 over 1100-90000 K).
+        // The bound is the bracket itself, twice that; Duv is then the locus's distance over
+        // that step, du/dlnT ~ 0.1 times 5e-13 (measured: at most 3.5e-14).
+        for t in [
+            1100.0, 2000.0, 3000.0, 4000.0, 6500.0, 10_000.0, 25_000.0, 90_000.0,
+        ] {
             let c = cct_duv(planckian_spd(t).xyz().uv_1960().unwrap()).unwrap();
-            println!("Planck {t} K: CCT {:.4} K, Duv {:.2e}", c.cct_k, c.duv);
-            assert!((c.cct_k - t).abs() < 1.0, "{t}: {c:?}");
-            assert!(c.duv.abs() < 1e-4, "{t}: {c:?}");
+            let rel = (c.cct_k / t).ln();
+            println!("Planck {t} K: ln(CCT / T) {rel:.2e}, Duv {:.2e}", c.duv);
+            assert!(rel.abs() < 1e-12, "{t}: {c:?}");
+            assert!(c.duv.abs() < 1e-13, "{t}: {c:?}");
         }
     }
 
