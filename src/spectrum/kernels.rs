@@ -44,61 +44,12 @@ fn reduce(x: [f64; LANES], tail: f64) -> f64 {
     (((x[0] + x[4]) + (x[1] + x[5])) + ((x[2] + x[6]) + (x[3] + x[7]))) + tail
 }
 
-/// AVX lane sums: accumulators (lo, hi) hold lanes 0-3 and 4-7 of `dot3_lanes`, and every
-/// lane does the same multiply then add, so the result is bit-identical to it.
+/// `dot3_lanes` compiled for AVX2: the 8 lanes become two 4-wide registers, each lane doing
+/// the same multiply then add in the same order, so the result is bit-identical.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn dot3_avx2(s: &[f64], a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64, f64) {
-    use std::arch::x86_64::*;
-    let n = s.len();
-    let (a, b, c) = (&a[..n], &b[..n], &c[..n]);
-    let full = n - n % LANES;
-    let z = _mm256_setzero_pd();
-    let (mut a0, mut a1, mut b0, mut b1, mut c0, mut c1) = (z, z, z, z, z, z);
-    let mut k = 0;
-    while k < full {
-        // SAFETY: k + 8 <= full <= n, the length of every slice.
-        unsafe {
-            let s0 = _mm256_loadu_pd(s.as_ptr().add(k));
-            let s1 = _mm256_loadu_pd(s.as_ptr().add(k + 4));
-            a0 = _mm256_add_pd(a0, _mm256_mul_pd(s0, _mm256_loadu_pd(a.as_ptr().add(k))));
-            a1 = _mm256_add_pd(
-                a1,
-                _mm256_mul_pd(s1, _mm256_loadu_pd(a.as_ptr().add(k + 4))),
-            );
-            b0 = _mm256_add_pd(b0, _mm256_mul_pd(s0, _mm256_loadu_pd(b.as_ptr().add(k))));
-            b1 = _mm256_add_pd(
-                b1,
-                _mm256_mul_pd(s1, _mm256_loadu_pd(b.as_ptr().add(k + 4))),
-            );
-            c0 = _mm256_add_pd(c0, _mm256_mul_pd(s0, _mm256_loadu_pd(c.as_ptr().add(k))));
-            c1 = _mm256_add_pd(
-                c1,
-                _mm256_mul_pd(s1, _mm256_loadu_pd(c.as_ptr().add(k + 4))),
-            );
-        }
-        k += LANES;
-    }
-    let lanes8 = |lo: __m256d, hi: __m256d| {
-        let mut x = [0.0; LANES];
-        // SAFETY: x holds 8 f64.
-        unsafe {
-            _mm256_storeu_pd(x.as_mut_ptr(), lo);
-            _mm256_storeu_pd(x.as_mut_ptr().add(4), hi);
-        }
-        x
-    };
-    let (mut ta, mut tb, mut tc) = (0.0, 0.0, 0.0);
-    for k in full..n {
-        ta += s[k] * a[k];
-        tb += s[k] * b[k];
-        tc += s[k] * c[k];
-    }
-    (
-        reduce(lanes8(a0, a1), ta),
-        reduce(lanes8(b0, b1), tb),
-        reduce(lanes8(c0, c1), tc),
-    )
+    dot3_lanes(s, a, b, c)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -167,46 +118,11 @@ fn dot_lanes(s: &[f64], a: &[f64]) -> f64 {
     reduce(x, t)
 }
 
+/// `dot_lanes` compiled for AVX2 (bit-identical, as `dot3_avx2`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn dot_avx2(s: &[f64], a: &[f64]) -> f64 {
-    use std::arch::x86_64::*;
-    let n = s.len();
-    let a = &a[..n];
-    let full = n - n % LANES;
-    let (mut x0, mut x1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let mut k = 0;
-    while k < full {
-        // SAFETY: k + 8 <= full <= n, the length of both slices.
-        unsafe {
-            x0 = _mm256_add_pd(
-                x0,
-                _mm256_mul_pd(
-                    _mm256_loadu_pd(s.as_ptr().add(k)),
-                    _mm256_loadu_pd(a.as_ptr().add(k)),
-                ),
-            );
-            x1 = _mm256_add_pd(
-                x1,
-                _mm256_mul_pd(
-                    _mm256_loadu_pd(s.as_ptr().add(k + 4)),
-                    _mm256_loadu_pd(a.as_ptr().add(k + 4)),
-                ),
-            );
-        }
-        k += LANES;
-    }
-    let mut x = [0.0; LANES];
-    // SAFETY: x holds 8 f64.
-    unsafe {
-        _mm256_storeu_pd(x.as_mut_ptr(), x0);
-        _mm256_storeu_pd(x.as_mut_ptr().add(4), x1);
-    }
-    let mut t = 0.0;
-    for k in full..n {
-        t += s[k] * a[k];
-    }
-    reduce(x, t)
+    dot_lanes(s, a)
 }
 
 /// Sum over k of a_k b_k.
@@ -242,6 +158,53 @@ mod tests {
                 "bit-identical on every path"
             );
         }
+    }
+
+    /// The summation order the tallies were made with (the hand-written AVX2 kernels this
+    /// code replaced): element k of the full chunks into accumulator k mod 8, the tail
+    /// serially, then ((x0 + x4) + (x1 + x5)) + ((x2 + x6) + (x3 + x7)) + tail.
+    fn dot_in_reference_order(s: &[f64], a: &[f64]) -> f64 {
+        let full = s.len() - s.len() % 8;
+        let mut x = [0.0; 8];
+        for k in 0..full {
+            x[k % 8] += s[k] * a[k];
+        }
+        let mut t = 0.0;
+        for k in full..s.len() {
+            t += s[k] * a[k];
+        }
+        (((x[0] + x[4]) + (x[1] + x[5])) + ((x[2] + x[6]) + (x[3] + x[7]))) + t
+    }
+
+    #[test]
+    fn bit_identical_to_the_reference_order_on_random_data() {
+        let mut rng = crate::rng::BatchRng::from_seed(99);
+        let mut serial_differs = 0;
+        for n in [0, 1, 5, 8, 9, 31, 64, 100, 257] {
+            for _ in 0..20 {
+                // mixed signs and magnitudes, so a different order would round differently
+                let mut v = || -> Vec<f64> {
+                    (0..n)
+                        .map(|_| (rng.uniform() - 0.5) * 10f64.powf(6.0 * rng.uniform() - 3.0))
+                        .collect()
+                };
+                let (s, a, b, c) = (v(), v(), v(), v());
+                let reference = (
+                    dot_in_reference_order(&s, &a),
+                    dot_in_reference_order(&s, &b),
+                    dot_in_reference_order(&s, &c),
+                );
+                let bits = |t: (f64, f64, f64)| (t.0.to_bits(), t.1.to_bits(), t.2.to_bits());
+                assert_eq!(bits(dot3(&s, &a, &b, &c)), bits(reference), "dot3, n = {n}");
+                assert_eq!(bits(dot3_lanes(&s, &a, &b, &c)), bits(reference), "n = {n}");
+                assert_eq!(dot(&s, &a).to_bits(), reference.0.to_bits(), "dot, n = {n}");
+                assert_eq!(dot_lanes(&s, &a).to_bits(), reference.0.to_bits());
+                let serial: f64 = s.iter().zip(&a).map(|(x, y)| x * y).sum();
+                serial_differs += usize::from(serial.to_bits() != reference.0.to_bits());
+            }
+        }
+        // the data tell summation orders apart: a plain serial sum rounds differently
+        assert!(serial_differs > 20, "{serial_differs}");
     }
 }
 
