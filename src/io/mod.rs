@@ -1,6 +1,9 @@
 //! File output that never leaves a partial file: write to a temporary file in the same
 //! directory, then rename over the target.
 
+pub mod fnv;
+pub mod png;
+
 use crate::error::Error;
 use std::io::Write;
 use std::path::Path;

@@ -3,7 +3,8 @@
 //! bottom row: all on one common scale (the brightest pixel of the whole sweep), so the loss
 //! of brightness with concentration shows.
 
-use super::font::{encode_rgb_png, ensure_font, FAMILY};
+use super::font::{ensure_font, FAMILY};
+use crate::io::png::encode_rgb8;
 use crate::colour::srgb8;
 use crate::design::point::MapImage;
 use crate::error::Error;
@@ -87,5 +88,5 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
         }
         root.present().map_err(|x| fail(x.to_string()))?;
     }
-    crate::io::write_atomic(path, &encode_rgb_png(w, h, buf))
+    crate::io::write_atomic(path, &encode_rgb8(w, h, buf))
 }

@@ -1,7 +1,8 @@
 //! fig8 (the paper's Fig. 8): linear R, G, B of the central zone (left axis) and the
 //! deviation from white d (eq. 7, right axis) against the swept value, as PNG and SVG.
 
-use super::font::{encode_rgb_png, ensure_font, FAMILY};
+use super::font::{ensure_font, FAMILY};
+use crate::io::png::encode_rgb8;
 use crate::design::DesignPoint;
 use crate::error::Error;
 use plotters::coord::Shift;
@@ -117,7 +118,7 @@ pub fn write_fig8(key: &str, points: &[DesignPoint], png: &Path, svg: &Path) -> 
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
         draw(root, key, points).map_err(|e| fail(png, e))?;
     }
-    crate::io::write_atomic(png, &encode_rgb_png(SIZE.0, SIZE.1, buf))?;
+    crate::io::write_atomic(png, &encode_rgb8(SIZE.0, SIZE.1, buf))?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();

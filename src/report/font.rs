@@ -20,15 +20,3 @@ pub fn ensure_font() {
     });
 }
 
-/// An RGB8 buffer drawn by plotters, encoded as PNG.
-pub fn encode_rgb_png(width: u32, height: u32, rgb: Vec<u8>) -> Vec<u8> {
-    let img = image::RgbImage::from_raw(width, height, rgb).expect("buffer of w * h * 3 bytes");
-    let mut bytes = Vec::new();
-    image::DynamicImage::ImageRgb8(img)
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .expect("PNG encoding into memory");
-    bytes
-}

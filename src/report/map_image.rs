@@ -35,14 +35,7 @@ pub fn encode_png(nx: usize, ny: usize, px: &[[f64; 3]], norm: f64, scale: usize
         let rgb = px[iy * nx + ix].map(|v| if norm > 0.0 { (v / norm).max(0.0) } else { 0.0 });
         *p = image::Rgb(srgb8(rgb));
     }
-    let mut bytes = Vec::new();
-    image::DynamicImage::ImageRgb8(img)
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .expect("PNG encoding into memory");
-    bytes
+    crate::io::png::encode_rgb8(w as u32, h as u32, img.into_raw())
 }
 
 pub fn write_map_png(

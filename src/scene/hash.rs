@@ -4,14 +4,11 @@
 
 use super::Scene;
 
-struct Fnv(u64);
+struct Fnv(crate::io::fnv::Fnv1a);
 
 impl Fnv {
     fn bytes(&mut self, b: &[u8]) {
-        for x in b {
-            self.0 ^= *x as u64;
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        self.0.write(b);
     }
     fn floats(&mut self, v: &[f64]) {
         for x in v {
@@ -25,7 +22,7 @@ impl Fnv {
 }
 
 pub fn scene_hash(scene: &Scene) -> String {
-    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let mut h = Fnv(crate::io::fnv::Fnv1a::new());
     h.floats(&[scene.grid.lo_nm, scene.grid.hi_nm, scene.grid.bins as f64]);
     for m in &scene.media {
         h.floats(&[m.refractive_index]);
@@ -61,7 +58,7 @@ pub fn scene_hash(scene: &Scene) -> String {
     }
     h.text(&layout_text(scene));
     h.text(&format!("{:?}", scene.run.estimator));
-    format!("{:016x}", h.0)
+    format!("{:016x}", h.0.finish())
 }
 
 /// The detector layout as text (header field and digest input).
@@ -80,7 +77,7 @@ pub fn layout_text(scene: &Scene) -> String {
 }
 
 pub fn layout_digest(scene: &Scene) -> String {
-    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let mut h = Fnv(crate::io::fnv::Fnv1a::new());
     h.text(&layout_text(scene));
-    format!("{:016x}", h.0)
+    format!("{:016x}", h.0.finish())
 }

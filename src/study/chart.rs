@@ -5,7 +5,8 @@
 use super::Cell;
 use crate::config::Estimator;
 use crate::error::Error;
-use crate::report::font::{encode_rgb_png, ensure_font, FAMILY};
+use crate::io::png::encode_rgb8;
+use crate::report::font::{ensure_font, FAMILY};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -160,7 +161,7 @@ pub fn write_chart(title: &str, cells: &[Cell], png: &Path, svg: &Path) -> Resul
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
         draw(root, title, cells).map_err(|e| fail(png, e))?;
     }
-    crate::io::write_atomic(png, &encode_rgb_png(SIZE.0, SIZE.1, buf))?;
+    crate::io::write_atomic(png, &encode_rgb8(SIZE.0, SIZE.1, buf))?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();

@@ -2,21 +2,11 @@
 //! compared bit for bit across thread counts, shards and merges.
 
 use super::RunTally;
-
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
-
-fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(FNV_PRIME);
-    }
-    h
-}
+use crate::io::fnv::Fnv1a;
 
 /// Hex digest of sums, sums of squares, ledger, figure groups and photon count.
 pub fn tally_digest(t: &RunTally) -> String {
-    let mut h = FNV_OFFSET;
+    let mut h = Fnv1a::new();
     let all = t
         .sum
         .iter()
@@ -25,13 +15,13 @@ pub fn tally_digest(t: &RunTally) -> String {
         .chain(&t.ledger_sum_sq_per_n)
         .chain(&t.figures.values);
     for v in all {
-        h = fnv(h, &v.to_le_bytes());
+        h.write(&v.to_le_bytes());
     }
     for p in &t.figures.photons {
-        h = fnv(h, &p.to_le_bytes());
+        h.write(&p.to_le_bytes());
     }
-    h = fnv(h, &t.photons.to_le_bytes());
-    format!("{h:016x}")
+    h.write(&t.photons.to_le_bytes());
+    format!("{:016x}", h.finish())
 }
 
 #[cfg(test)]

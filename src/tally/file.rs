@@ -6,6 +6,7 @@
 use super::codec;
 use super::RunTally;
 use crate::error::Error;
+use crate::io::fnv::fnv1a;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -110,15 +111,6 @@ impl TallyHeader {
             .find(|(_, ok)| !ok)
             .map(|(what, _)| format!("a different {what}"))
     }
-}
-
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
 }
 
 impl TallyFile {
