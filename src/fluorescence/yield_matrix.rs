@@ -3,6 +3,7 @@
 //! Ce:YAG-like model; checked for the Stokes rule and QY <= 1.
 
 use crate::config::ParametricYield;
+use crate::io::csv::{Csv, Row};
 use crate::spectrum::{SpectralGrid, Tabulated};
 
 #[derive(Clone, Debug)]
@@ -115,7 +116,22 @@ impl YieldMatrix {
         Self::new(grid, y, false)
     }
 
-    /// From a CSV matrix: first line `label, em_nm_1, em_nm_2, ...`, then rows
+    /// Emission wavelengths of a CSV matrix's header row `label, em_nm_1, em_nm_2, ...`.
+    fn csv_emission_nm(csv: &Csv, header: &Row) -> Result<Vec<f64>, String> {
+        csv.numbers(header, 1)
+            .map_err(|e| format!("{e}: header must be 'label, emission nm...'"))
+    }
+
+    /// The emission range (first and last header wavelength) of a CSV matrix, to size the
+    /// grid before the matrix is read; `None` if the text has no such header.
+    pub fn csv_emission_range(text: &str) -> Option<(f64, f64)> {
+        let csv = Csv::parse(text, "").ok()?;
+        let em = Self::csv_emission_nm(&csv, csv.rows.first()?).ok()?;
+        Some((*em.first()?, *em.last()?))
+    }
+
+    /// From a CSV matrix (the formats of `crate::io::csv`): first line
+    /// `label, em_nm_1, em_nm_2, ...`, then rows
     /// `ex_nm, y_1, y_2, ...` of photon yield per nm of emission. Rows are interpolated in
     /// excitation at bin centres (zero outside the table); emission densities are integrated
     /// over each bin; the result is multiplied by `qy`.
@@ -126,28 +142,17 @@ impl YieldMatrix {
         qy: f64,
         allow_anti_stokes: bool,
     ) -> Result<Self, String> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (hl, header) = lines
-            .next()
+        let csv = Csv::parse(text, origin)?;
+        let (header, data) = csv
+            .rows
+            .split_first()
             .ok_or_else(|| format!("{origin}: empty yield matrix"))?;
-        let em_nm: Vec<f64> = header
-            .split(',')
-            .skip(1)
-            .map(|c| c.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| format!("{origin}: line {hl}: header must be 'label, emission nm...'"))?;
+        let em_nm = Self::csv_emission_nm(&csv, header)?;
         let mut ex_nm = Vec::new();
         let mut rows: Vec<Tabulated> = Vec::new();
-        for (ln, l) in lines {
-            let v: Vec<f64> = l
-                .split(',')
-                .map(|c| c.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| format!("{origin}: line {ln}: expected numbers"))?;
+        for row in data {
+            let ln = row.line;
+            let v = csv.numbers(row, 0)?;
             if v.len() != em_nm.len() + 1 {
                 return Err(format!(
                     "{origin}: line {ln}: {} values, header has {} emission wavelengths",
@@ -295,5 +300,40 @@ mod tests {
         assert!((m.quantum_yield[0] - 0.8).abs() < 1e-12);
         assert!((m.photon_yield[1] - 0.8).abs() < 1e-12);
         assert_eq!(m.sample_emission_bin(0, 0.3), 1);
+    }
+
+    #[test]
+    fn csv_matrix_in_other_dialects_reads_alike() {
+        let g = SpectralGrid::new(400.0, 600.0, 2).unwrap();
+        let plain = "ex\\em,500,600\n400,0.008,0.008\n500,0.008,0.008\n";
+        let m = YieldMatrix::from_csv_text(&g, plain, "e.csv", 1.0, false).unwrap();
+        for text in [
+            "\u{feff}\"ex, em\";500;600\r\n400;0.008;0.008\r\n500;0.008;0.008\r\n",
+            "ex\t500\t600\n# a comment\n\n400\t0.008\t0.008\n500\t0.008\t0.008\n",
+        ] {
+            let o = YieldMatrix::from_csv_text(&g, text, "e.csv", 1.0, false).unwrap();
+            assert_eq!(o.photon_yield, m.photon_yield, "{text:?}");
+            assert_eq!(YieldMatrix::csv_emission_range(text), Some((500.0, 600.0)));
+        }
+    }
+
+    #[test]
+    fn csv_matrix_errors_name_file_line_and_column() {
+        let g = SpectralGrid::new(400.0, 600.0, 2).unwrap();
+        let e = YieldMatrix::from_csv_text(&g, "ex,500,x\n", "e.csv", 1.0, false).unwrap_err();
+        assert!(
+            e.starts_with("e.csv: line 1, column 3:") && e.contains("header"),
+            "{e}"
+        );
+        let bad = "ex,500,600\n# c\n400,0.008,?\n";
+        let e = YieldMatrix::from_csv_text(&g, bad, "e.csv", 1.0, false).unwrap_err();
+        assert!(
+            e.starts_with("e.csv: line 3, column 3: expected a number, got '?'"),
+            "{e}"
+        );
+        let short = "ex,500,600\n400,0.008\n";
+        let e = YieldMatrix::from_csv_text(&g, short, "e.csv", 1.0, false).unwrap_err();
+        assert!(e.contains("line 2: 1 values, header has 2"), "{e}");
+        assert_eq!(YieldMatrix::csv_emission_range("ex\n"), None);
     }
 }

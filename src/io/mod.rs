@@ -1,6 +1,8 @@
-//! File output that never leaves a partial file: write to a temporary file in the same
-//! directory, then rename over the target.
+//! Files: the one CSV reader (`csv`), the one hash (`fnv`) and PNG encoder (`png`), and
+//! output that never leaves a partial file (write to a temporary file in the same
+//! directory, then rename over the target).
 
+pub mod csv;
 pub mod fnv;
 pub mod png;
 

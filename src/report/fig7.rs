@@ -4,10 +4,10 @@
 //! of brightness with concentration shows.
 
 use super::font::{ensure_font, FAMILY};
-use crate::io::png::encode_rgb8;
 use crate::colour::srgb8;
 use crate::design::point::MapImage;
 use crate::error::Error;
+use crate::io::png::encode_rgb8;
 use plotters::prelude::*;
 use std::path::Path;
 

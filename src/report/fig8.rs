@@ -2,9 +2,9 @@
 //! deviation from white d (eq. 7, right axis) against the swept value, as PNG and SVG.
 
 use super::font::{ensure_font, FAMILY};
-use crate::io::png::encode_rgb8;
 use crate::design::DesignPoint;
 use crate::error::Error;
+use crate::io::png::encode_rgb8;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

@@ -19,4 +19,3 @@ pub fn ensure_font() {
         }
     });
 }
-

@@ -119,7 +119,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, Fail> {
                             format!("{}: cannot read: {e}", dir.join(path).display()),
                         )
                     })?;
-                    csv_header_range(&text)
+                    YieldMatrix::csv_emission_range(&text)
                 }
             };
             // emission cannot reach below the shortest exciting light (Stokes)
@@ -500,20 +500,6 @@ fn grid(g: Option<&GridConfig>, range: Option<(f64, f64)>) -> Result<SpectralGri
         bins = g.bins.unwrap_or(bins);
     }
     SpectralGrid::new(lo, hi, bins).map_err(|e| ("grid".to_string(), e))
-}
-
-/// Emission wavelength range of a CSV excitation-emission matrix (its header).
-fn csv_header_range(text: &str) -> Option<(f64, f64)> {
-    let header = text
-        .lines()
-        .map(str::trim)
-        .find(|l| !l.is_empty() && !l.starts_with('#'))?;
-    let v: Vec<f64> = header
-        .split(',')
-        .skip(1)
-        .filter_map(|c| c.trim().parse().ok())
-        .collect();
-    Some((*v.first()?, *v.last()?))
 }
 
 fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, Fail> {

@@ -1,6 +1,7 @@
-//! Tabulated functions of wavelength: two-column CSV (nm, value), optional header line,
-//! `#` comment lines, piecewise-linear between samples.
+//! Tabulated functions of wavelength: two-column CSV (nm, value; the formats of
+//! `crate::io::csv`), optional header line, piecewise-linear between samples.
 
+use crate::io::csv::Csv;
 use std::path::Path;
 
 /// A piecewise-linear function of wavelength, from samples with strictly ascending nm.
@@ -32,41 +33,36 @@ impl Tabulated {
         Ok(Self { nm, value })
     }
 
-    /// Parse CSV text; `origin` names the file in errors.
+    /// Parse CSV text (see `crate::io::csv`): rows `nm, value`, one header line allowed
+    /// before them; `origin` names the file in errors.
     pub fn parse_csv(text: &str, origin: &str) -> Result<Self, String> {
+        Self::from_rows(&Csv::parse(text, origin)?)
+    }
+
+    pub fn load_csv(path: &Path) -> Result<Self, String> {
+        Self::from_rows(&Csv::read(path)?)
+    }
+
+    fn from_rows(csv: &Csv) -> Result<Self, String> {
         let mut nm = Vec::new();
         let mut value = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let cols: Vec<&str> = line.split([',', ';', '\t']).map(str::trim).collect();
-            let parsed = (cols.len() >= 2)
-                .then(|| (cols[0].parse::<f64>(), cols[1].parse::<f64>()))
-                .and_then(|(a, b)| Some((a.ok()?, b.ok()?)));
-            match parsed {
-                Some((a, b)) => {
+        for (i, row) in csv.rows.iter().enumerate() {
+            match (csv.number(row, 0), csv.number(row, 1)) {
+                (Ok(a), Ok(b)) => {
                     nm.push(a);
                     value.push(b);
                 }
                 // one header line is allowed before the data
-                None if nm.is_empty() && i == first_data_line(text) => continue,
-                None => {
+                _ if i == 0 => continue,
+                (Err(e), _) | (_, Err(e)) => {
                     return Err(format!(
-                        "{origin}: line {}: expected two numbers 'nm,value', got '{line}'",
-                        i + 1
+                        "{e}: expected two numbers 'nm,value', got '{}'",
+                        row.text()
                     ))
                 }
             }
         }
-        Self::new(nm, value).map_err(|e| format!("{origin}: {e}"))
-    }
-
-    pub fn load_csv(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        Self::parse_csv(&text, &path.display().to_string())
+        Self::new(nm, value).map_err(|e| format!("{}: {e}", csv.origin))
     }
 
     pub fn lo_nm(&self) -> f64 {
@@ -125,15 +121,6 @@ impl Tabulated {
     }
 }
 
-fn first_data_line(text: &str) -> usize {
-    text.lines()
-        .position(|l| {
-            let l = l.trim();
-            !l.is_empty() && !l.starts_with('#')
-        })
-        .unwrap_or(0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,9 +135,28 @@ mod tests {
     }
 
     #[test]
+    fn semicolons_tabs_bom_and_crlf_read_alike() {
+        let plain = Tabulated::parse_csv("nm,value\n400,0\n500,2\n", "x.csv").unwrap();
+        for text in [
+            "nm;value\n400;0\n500;2\n",
+            "nm\tvalue\r\n400\t0\r\n500\t2\r\n",
+            "\u{feff}\"nm\",\"value\"\r\n400,0\r\n# between\r\n500,2",
+        ] {
+            assert_eq!(
+                Tabulated::parse_csv(text, "x.csv"),
+                Ok(plain.clone()),
+                "{text:?}"
+            );
+        }
+    }
+
+    #[test]
     fn reports_file_and_line() {
         let e = Tabulated::parse_csv("400,1\n500,x\n", "s.csv").unwrap_err();
-        assert!(e.contains("s.csv") && e.contains("line 2"), "{e}");
+        assert!(
+            e.starts_with("s.csv: line 2, column 2: expected a number, got 'x'"),
+            "{e}"
+        );
         let e = Tabulated::parse_csv("400,1\n300,1\n", "s.csv").unwrap_err();
         assert!(e.contains("ascending"), "{e}");
         let e = Tabulated::parse_csv("400,-1\n500,1\n", "s.csv").unwrap_err();
