@@ -4,6 +4,7 @@
 //! The data are compiled into the binary with `include_str!` so that the program never depends
 //! on files next to it at run time; validation guards against a truncated or mangled copy.
 
+use crate::io::csv::Csv;
 use std::sync::OnceLock;
 
 // Source: CVRL (cvrl.org), CIE 1931 2-degree colour-matching functions, as shipped in the PyPI
@@ -31,29 +32,18 @@ fn parse_table<const N: usize>(name: &str, text: &str) -> Vec<(f64, [f64; N])> {
     let corrupt = |why: String| -> ! {
         panic!("embedded CIE table {name} is corrupt: {why}");
     };
+    let csv = Csv::parse(text, "").unwrap_or_else(|e| corrupt(e));
     let mut rows = Vec::with_capacity(TABLE_ROWS);
-    for (i, line) in text.lines().map(str::trim).enumerate() {
-        if line.is_empty() {
-            continue;
+    for row in &csv.rows {
+        let n = row.line; // 1-based line number for messages
+        match row.fields.len() {
+            k if k < N + 1 => corrupt(format!("line {n}: fewer than {} values", N + 1)),
+            k if k > N + 1 => corrupt(format!("line {n}: more than {} values", N + 1)),
+            _ => {}
         }
-        let n = i + 1; // 1-based line number for messages
-        let mut fields = line.split(',').map(|f| {
-            f.trim()
-                .parse::<f64>()
-                .unwrap_or_else(|e| corrupt(format!("line {n}: {e}: {line:?}")))
-        });
-        let wl = fields
-            .next()
-            .unwrap_or_else(|| corrupt(format!("line {n}: empty")));
-        let mut vals = [0.0; N];
-        for v in vals.iter_mut() {
-            *v = fields
-                .next()
-                .unwrap_or_else(|| corrupt(format!("line {n}: fewer than {} values", N + 1)));
-        }
-        if fields.next().is_some() {
-            corrupt(format!("line {n}: more than {} values", N + 1));
-        }
+        let v = csv.numbers(row, 0).unwrap_or_else(|e| corrupt(e));
+        let wl = v[0];
+        let vals: [f64; N] = std::array::from_fn(|c| v[c + 1]);
         if !wl.is_finite() || vals.iter().any(|v| !v.is_finite()) {
             corrupt(format!("line {n}: non-finite value"));
         }

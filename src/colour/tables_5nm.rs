@@ -5,6 +5,7 @@
 
 use super::spd::{interpolate, lambda_nm};
 use super::tables::TABLE_ROWS;
+use crate::io::csv::Csv;
 use std::sync::OnceLock;
 
 // Source: CIE 13.3-1995, Table 2 (spectral radiance factors of TCS01-TCS14, 360-830 nm), as
@@ -28,18 +29,13 @@ pub const TCS_COUNT: usize = 14;
 /// With the table's name and the line if the embedded data are corrupt.
 fn parse_5nm(name: &str, text: &str, columns: usize) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new(); columns];
-    for (i, line) in text.lines().map(str::trim).enumerate() {
-        if line.is_empty() {
-            continue;
-        }
-        let vals: Vec<f64> = line
-            .split(',')
-            .map(|f| {
-                f.trim().parse::<f64>().unwrap_or_else(|e| {
-                    panic!("embedded CIE table {name} is corrupt: line {}: {e}", i + 1)
-                })
-            })
-            .collect();
+    let csv = Csv::parse(text, "")
+        .unwrap_or_else(|e| panic!("embedded CIE table {name} is corrupt: {e}"));
+    for row in &csv.rows {
+        let i = row.line as usize - 1;
+        let vals = csv
+            .numbers(row, 0)
+            .unwrap_or_else(|e| panic!("embedded CIE table {name} is corrupt: {e}"));
         assert!(
             vals.len() == columns + 1 && vals.iter().all(|v| v.is_finite()),
             "embedded CIE table {name} is corrupt: line {}: expected {} finite values",

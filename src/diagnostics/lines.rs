@@ -49,22 +49,7 @@ fn spectrum_fwhm(cfg: &SpectrumConfig, scene: &Scene) -> Option<f64> {
 
 /// FWHM of the summed rows of an excitation-emission CSV (header `label, emission nm...`).
 fn eem_fwhm(text: &str) -> Option<f64> {
-    let mut lines = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'));
-    let em: Vec<f64> = lines
-        .next()?
-        .split(',')
-        .skip(1)
-        .map(|c| c.trim().parse().ok())
-        .collect::<Option<_>>()?;
-    let mut sum = vec![0.0; em.len()];
-    for l in lines {
-        for (s, c) in sum.iter_mut().zip(l.split(',').skip(1)) {
-            *s += c.trim().parse::<f64>().ok()?;
-        }
-    }
+    let (em, sum) = crate::fluorescence::YieldMatrix::csv_summed_emission(text)?;
     let t = Tabulated::new(em, sum).ok()?;
     fwhm_nm(&t.nm, &t.value)
 }

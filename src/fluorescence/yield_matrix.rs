@@ -130,6 +130,21 @@ impl YieldMatrix {
         Some((*em.first()?, *em.last()?))
     }
 
+    /// The header wavelengths of a CSV matrix and its rows summed over excitation (the
+    /// shape of its emission, for diagnostics); `None` if the text is not such a matrix.
+    pub fn csv_summed_emission(text: &str) -> Option<(Vec<f64>, Vec<f64>)> {
+        let csv = Csv::parse(text, "").ok()?;
+        let (header, data) = csv.rows.split_first()?;
+        let em = Self::csv_emission_nm(&csv, header).ok()?;
+        let mut sum = vec![0.0; em.len()];
+        for row in data {
+            for (s, v) in sum.iter_mut().zip(csv.numbers(row, 1).ok()?) {
+                *s += v;
+            }
+        }
+        Some((em, sum))
+    }
+
     /// From a CSV matrix (the formats of `crate::io::csv`): first line
     /// `label, em_nm_1, em_nm_2, ...`, then rows
     /// `ex_nm, y_1, y_2, ...` of photon yield per nm of emission. Rows are interpolated in
@@ -335,5 +350,7 @@ mod tests {
         let e = YieldMatrix::from_csv_text(&g, short, "e.csv", 1.0, false).unwrap_err();
         assert!(e.contains("line 2: 1 values, header has 2"), "{e}");
         assert_eq!(YieldMatrix::csv_emission_range("ex\n"), None);
+        let (em, sum) = YieldMatrix::csv_summed_emission("ex;500;600\n400;1;2\n500;3;4\n").unwrap();
+        assert_eq!((em, sum), (vec![500.0, 600.0], vec![4.0, 6.0]));
     }
 }

@@ -45,6 +45,15 @@ fn sniff_delimiter(text: &str) -> u8 {
     b','
 }
 
+/// `origin: line L`, or `line L` for text of no name (a bundled table names itself).
+fn located(origin: &str, line: u64) -> String {
+    if origin.is_empty() {
+        format!("line {line}")
+    } else {
+        format!("{origin}: line {line}")
+    }
+}
+
 impl Csv {
     /// Parse `text`; `origin` names the file in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
@@ -61,8 +70,8 @@ impl Csv {
             // quotes come in pairs ("" escapes one): an odd count leaves a field open
             if l.bytes().filter(|&b| b == b'"').count() % 2 == 1 {
                 return Err(format!(
-                    "{origin}: line {}: a quoted field is not closed on its line",
-                    i + 1
+                    "{}: a quoted field is not closed on its line",
+                    located(origin, i as u64 + 1)
                 ));
             }
             let mut reader = ::csv::ReaderBuilder::new()
@@ -74,7 +83,7 @@ impl Csv {
                 .records()
                 .next()
                 .transpose()
-                .map_err(|e| format!("{origin}: line {}: not CSV: {e}", i + 1))?
+                .map_err(|e| format!("{}: not CSV: {e}", located(origin, i as u64 + 1)))?
                 .unwrap_or_default();
             rows.push(Row {
                 line: i as u64 + 1,
@@ -96,7 +105,7 @@ impl Csv {
 
     /// `origin: line L` of a row, to begin an error message.
     pub fn at(&self, row: &Row) -> String {
-        format!("{}: line {}", self.origin, row.line)
+        located(&self.origin, row.line)
     }
 
     /// Field `col` (0-based) of `row` as a number; the error names file, line and column

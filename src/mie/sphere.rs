@@ -213,11 +213,15 @@ mod tests {
         close(o.q_ext, 3.10543, 5, "BHMIE Q_ext");
         close(o.q_back, 2.92534, 5, "BHMIE Q_back");
         assert_eq!(o.q_abs, 0.0);
-        let table = include_str!("testdata/bhmie_example.csv");
-        let rows: Vec<Vec<f64>> = table
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.starts_with("angle"))
-            .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        let table = crate::io::csv::Csv::parse(
+            include_str!("testdata/bhmie_example.csv"),
+            "bhmie_example.csv",
+        )
+        .unwrap();
+        // after the header row
+        let rows: Vec<Vec<f64>> = table.rows[1..]
+            .iter()
+            .map(|r| table.numbers(r, 0).unwrap())
             .collect();
         assert_eq!(rows.len(), 21);
         let mu: Vec<f64> = rows.iter().map(|r| cosd(r[0])).collect();
@@ -257,15 +261,16 @@ mod tests {
     /// 1.5 + 0.1i at x = 10, 100, 1000, 5000.
     #[test]
     fn wiscombe_1979_tables() {
-        let text = include_str!("testdata/wiscombe1979_s11.csv");
+        let text = crate::io::csv::Csv::parse(
+            include_str!("testdata/wiscombe1979_s11.csv"),
+            "wiscombe1979_s11.csv",
+        )
+        .unwrap();
         let mut s = SphereSolver::new();
         let mu: Vec<f64> = (0..37).map(|i| cosd(5.0 * i as f64)).collect();
         let mut cases = 0;
-        for line in text
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.is_empty())
-        {
-            let v: Vec<f64> = line.split(',').map(|t| t.trim().parse().unwrap()).collect();
+        for row in &text.rows {
+            let v = text.numbers(row, 0).unwrap();
             let (x, m) = (v[0], c(v[1], v[2]));
             let (q_ext, q_sca, g) = (v[3], v[4], v[5]);
             let s11_pub = &v[6..];
