@@ -362,7 +362,7 @@ mod tests {
         let cdfs: Vec<Box<dyn Fn(f64) -> f64>> = lobes
             .iter()
             .map(|hg| {
-                let hg = hg.clone();
+                let hg = *hg;
                 Box::new(move |c: f64| hg.cdf_cos(c)) as Box<dyn Fn(f64) -> f64>
             })
             .collect();
