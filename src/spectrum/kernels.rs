@@ -44,12 +44,61 @@ fn reduce(x: [f64; LANES], tail: f64) -> f64 {
     (((x[0] + x[4]) + (x[1] + x[5])) + ((x[2] + x[6]) + (x[3] + x[7]))) + tail
 }
 
-/// `dot3_lanes` compiled for AVX2: the 8 lanes become two 4-wide registers, each lane doing
-/// the same multiply then add in the same order, so the result is bit-identical.
+/// AVX lane sums: accumulators (lo, hi) hold lanes 0-3 and 4-7 of `dot3_lanes`, and every
+/// lane does the same multiply then add, so the result is bit-identical to it.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn dot3_avx2(s: &[f64], a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64, f64) {
-    dot3_lanes(s, a, b, c)
+    use std::arch::x86_64::*;
+    let n = s.len();
+    let (a, b, c) = (&a[..n], &b[..n], &c[..n]);
+    let full = n - n % LANES;
+    let z = _mm256_setzero_pd();
+    let (mut a0, mut a1, mut b0, mut b1, mut c0, mut c1) = (z, z, z, z, z, z);
+    let mut k = 0;
+    while k < full {
+        // SAFETY: k + 8 <= full <= n, the length of every slice.
+        unsafe {
+            let s0 = _mm256_loadu_pd(s.as_ptr().add(k));
+            let s1 = _mm256_loadu_pd(s.as_ptr().add(k + 4));
+            a0 = _mm256_add_pd(a0, _mm256_mul_pd(s0, _mm256_loadu_pd(a.as_ptr().add(k))));
+            a1 = _mm256_add_pd(
+                a1,
+                _mm256_mul_pd(s1, _mm256_loadu_pd(a.as_ptr().add(k + 4))),
+            );
+            b0 = _mm256_add_pd(b0, _mm256_mul_pd(s0, _mm256_loadu_pd(b.as_ptr().add(k))));
+            b1 = _mm256_add_pd(
+                b1,
+                _mm256_mul_pd(s1, _mm256_loadu_pd(b.as_ptr().add(k + 4))),
+            );
+            c0 = _mm256_add_pd(c0, _mm256_mul_pd(s0, _mm256_loadu_pd(c.as_ptr().add(k))));
+            c1 = _mm256_add_pd(
+                c1,
+                _mm256_mul_pd(s1, _mm256_loadu_pd(c.as_ptr().add(k + 4))),
+            );
+        }
+        k += LANES;
+    }
+    let lanes8 = |lo: __m256d, hi: __m256d| {
+        let mut x = [0.0; LANES];
+        // SAFETY: x holds 8 f64.
+        unsafe {
+            _mm256_storeu_pd(x.as_mut_ptr(), lo);
+            _mm256_storeu_pd(x.as_mut_ptr().add(4), hi);
+        }
+        x
+    };
+    let (mut ta, mut tb, mut tc) = (0.0, 0.0, 0.0);
+    for k in full..n {
+        ta += s[k] * a[k];
+        tb += s[k] * b[k];
+        tc += s[k] * c[k];
+    }
+    (
+        reduce(lanes8(a0, a1), ta),
+        reduce(lanes8(b0, b1), tb),
+        reduce(lanes8(c0, c1), tc),
+    )
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -118,11 +167,46 @@ fn dot_lanes(s: &[f64], a: &[f64]) -> f64 {
     reduce(x, t)
 }
 
-/// `dot_lanes` compiled for AVX2 (bit-identical, as `dot3_avx2`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn dot_avx2(s: &[f64], a: &[f64]) -> f64 {
-    dot_lanes(s, a)
+    use std::arch::x86_64::*;
+    let n = s.len();
+    let a = &a[..n];
+    let full = n - n % LANES;
+    let (mut x0, mut x1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let mut k = 0;
+    while k < full {
+        // SAFETY: k + 8 <= full <= n, the length of both slices.
+        unsafe {
+            x0 = _mm256_add_pd(
+                x0,
+                _mm256_mul_pd(
+                    _mm256_loadu_pd(s.as_ptr().add(k)),
+                    _mm256_loadu_pd(a.as_ptr().add(k)),
+                ),
+            );
+            x1 = _mm256_add_pd(
+                x1,
+                _mm256_mul_pd(
+                    _mm256_loadu_pd(s.as_ptr().add(k + 4)),
+                    _mm256_loadu_pd(a.as_ptr().add(k + 4)),
+                ),
+            );
+        }
+        k += LANES;
+    }
+    let mut x = [0.0; LANES];
+    // SAFETY: x holds 8 f64.
+    unsafe {
+        _mm256_storeu_pd(x.as_mut_ptr(), x0);
+        _mm256_storeu_pd(x.as_mut_ptr().add(4), x1);
+    }
+    let mut t = 0.0;
+    for k in full..n {
+        t += s[k] * a[k];
+    }
+    reduce(x, t)
 }
 
 /// Sum over k of a_k b_k.
