@@ -6,7 +6,8 @@
 use super::point::MapImage;
 use crate::colour::srgb8;
 use crate::error::Error;
-use crate::report::font::{encode_rgb_png, ensure_font, FAMILY};
+use crate::io::png::encode_rgb8;
+use crate::report::font::{ensure_font, FAMILY};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -87,5 +88,5 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
         }
         root.present().map_err(|x| fail(x.to_string()))?;
     }
-    crate::io::write_atomic(path, &encode_rgb_png(w, h, buf))
+    crate::io::write_atomic(path, &encode_rgb8(w, h, buf))
 }

@@ -3,7 +3,8 @@
 
 use super::DesignPoint;
 use crate::error::Error;
-use crate::report::font::{encode_rgb_png, ensure_font, FAMILY};
+use crate::io::png::encode_rgb8;
+use crate::report::font::{ensure_font, FAMILY};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -117,7 +118,7 @@ pub fn write_fig8(key: &str, points: &[DesignPoint], png: &Path, svg: &Path) -> 
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
         draw(root, key, points).map_err(|e| fail(png, e))?;
     }
-    crate::io::write_atomic(png, &encode_rgb_png(SIZE.0, SIZE.1, buf))?;
+    crate::io::write_atomic(png, &encode_rgb8(SIZE.0, SIZE.1, buf))?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();

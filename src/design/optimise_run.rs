@@ -72,7 +72,9 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
     let settings = OptimiseSettings {
         photons: req.photons,
         // seeds past u64::MAX wrap to 0 (any u64 is a seed)
-        seeds: (0..req.seeds as u64).map(|k| first.wrapping_add(k)).collect(),
+        seeds: (0..req.seeds as u64)
+            .map(|k| first.wrapping_add(k))
+            .collect(),
         scan_points: 9,
         tolerance,
         max_refine: 4,

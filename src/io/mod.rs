@@ -1,8 +1,11 @@
-//! File output that never leaves a partial file: write to a temporary file in the same
-//! directory, then rename over the target. Input files are read with a size bound
-//! (`bounded_read`).
+//! Files: the one CSV reader (`csv`), the one hash (`fnv`) and PNG encoder (`png`), input
+//! read with a size bound (`bounded_read`), and output that never leaves a partial file
+//! (write to a temporary file in the same directory, then rename over the target).
 
 pub mod bounded_read;
+pub mod csv;
+pub mod fnv;
+pub mod png;
 
 pub use bounded_read::{
     read_bounded, read_config_text, read_data_text, read_text_bounded, CONFIG_LIMIT_BYTES,

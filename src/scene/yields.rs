@@ -48,10 +48,7 @@ impl YieldInput {
                     p.emission_peak_nm + half + shift,
                 ))
             }
-            (_, Some((_, text))) => {
-                let em = csv_header(text);
-                Some((*em.first()?, *em.last()?))
-            }
+            (_, Some((_, text))) => YieldMatrix::csv_emission_range(text),
             _ => None,
         }
     }
@@ -65,10 +62,13 @@ impl YieldInput {
             },
             (_, text) => {
                 let text = text.as_ref().map_or("", |(_, t)| t);
-                let ex: Vec<f64> = data_lines(text)
-                    .skip(1)
-                    .filter_map(|l| l.split(',').next()?.trim().parse().ok())
-                    .collect();
+                let ex: Vec<f64> = crate::io::csv::Csv::parse(text, "").map_or_else(
+                    |_| Vec::new(),
+                    |csv| {
+                        let rows = csv.rows.iter().skip(1);
+                        rows.filter_map(|r| csv.number(r, 0).ok()).collect()
+                    },
+                );
                 FluorescenceFacts {
                     emission_fwhm_nm: summed_emission_fwhm_nm(text),
                     excitation: match (ex.first(), ex.last()) {
@@ -110,38 +110,9 @@ impl YieldInput {
     }
 }
 
-fn data_lines(text: &str) -> impl Iterator<Item = &str> {
-    text.lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'))
-}
-
-/// The emission wavelengths of an excitation-emission CSV's header (`label, nm...`); cells
-/// that are not numbers are skipped (the matrix's own parser refuses them later).
-fn csv_header(text: &str) -> Vec<f64> {
-    data_lines(text).next().map_or_else(Vec::new, |h| {
-        h.split(',')
-            .skip(1)
-            .filter_map(|c| c.trim().parse().ok())
-            .collect()
-    })
-}
-
 /// FWHM of the summed rows of an excitation-emission CSV, nm.
 fn summed_emission_fwhm_nm(text: &str) -> Option<f64> {
-    let mut lines = data_lines(text);
-    let em: Vec<f64> = lines
-        .next()?
-        .split(',')
-        .skip(1)
-        .map(|c| c.trim().parse().ok())
-        .collect::<Option<_>>()?;
-    let mut sum = vec![0.0; em.len()];
-    for l in lines {
-        for (s, c) in sum.iter_mut().zip(l.split(',').skip(1)) {
-            *s += c.trim().parse::<f64>().ok()?;
-        }
-    }
+    let (em, sum) = YieldMatrix::csv_summed_emission(text)?;
     let t = Tabulated::new(em, sum).ok()?;
     super::spectra::fwhm_nm(&t.nm, &t.value)
 }
@@ -154,7 +125,7 @@ mod tests {
     fn csv_summary_sums_rows_and_reads_coverage() {
         let text = "# c\nex,500,510,520,530\n450,0,1,0,0\n460,0,1,0,0\n";
         assert!((summed_emission_fwhm_nm(text).unwrap() - 10.0).abs() < 1e-12);
-        assert_eq!(csv_header(text), [500.0, 510.0, 520.0, 530.0]);
+        assert_eq!(YieldMatrix::csv_emission_range(text), Some((500.0, 530.0)));
         let input = YieldInput {
             field: "f".into(),
             config: toml::from_str("yield_matrix = \"m.csv\"").unwrap(),

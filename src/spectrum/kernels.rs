@@ -243,6 +243,53 @@ mod tests {
             );
         }
     }
+
+    /// The summation order the tallies were made with (the hand-written AVX2 kernels this
+    /// code replaced): element k of the full chunks into accumulator k mod 8, the tail
+    /// serially, then ((x0 + x4) + (x1 + x5)) + ((x2 + x6) + (x3 + x7)) + tail.
+    fn dot_in_reference_order(s: &[f64], a: &[f64]) -> f64 {
+        let full = s.len() - s.len() % 8;
+        let mut x = [0.0; 8];
+        for k in 0..full {
+            x[k % 8] += s[k] * a[k];
+        }
+        let mut t = 0.0;
+        for k in full..s.len() {
+            t += s[k] * a[k];
+        }
+        (((x[0] + x[4]) + (x[1] + x[5])) + ((x[2] + x[6]) + (x[3] + x[7]))) + t
+    }
+
+    #[test]
+    fn bit_identical_to_the_reference_order_on_random_data() {
+        let mut rng = crate::rng::BatchRng::from_seed(99);
+        let mut serial_differs = 0;
+        for n in [0, 1, 5, 8, 9, 31, 64, 100, 257] {
+            for _ in 0..20 {
+                // mixed signs and magnitudes, so a different order would round differently
+                let mut v = || -> Vec<f64> {
+                    (0..n)
+                        .map(|_| (rng.uniform() - 0.5) * 10f64.powf(6.0 * rng.uniform() - 3.0))
+                        .collect()
+                };
+                let (s, a, b, c) = (v(), v(), v(), v());
+                let reference = (
+                    dot_in_reference_order(&s, &a),
+                    dot_in_reference_order(&s, &b),
+                    dot_in_reference_order(&s, &c),
+                );
+                let bits = |t: (f64, f64, f64)| (t.0.to_bits(), t.1.to_bits(), t.2.to_bits());
+                assert_eq!(bits(dot3(&s, &a, &b, &c)), bits(reference), "dot3, n = {n}");
+                assert_eq!(bits(dot3_lanes(&s, &a, &b, &c)), bits(reference), "n = {n}");
+                assert_eq!(dot(&s, &a).to_bits(), reference.0.to_bits(), "dot, n = {n}");
+                assert_eq!(dot_lanes(&s, &a).to_bits(), reference.0.to_bits());
+                let serial: f64 = s.iter().zip(&a).map(|(x, y)| x * y).sum();
+                serial_differs += usize::from(serial.to_bits() != reference.0.to_bits());
+            }
+        }
+        // the data tell summation orders apart: a plain serial sum rounds differently
+        assert!(serial_differs > 20, "{serial_differs}");
+    }
 }
 
 /// Free-flight reweighting of a packet (docs/model.md, "Free flight and the polychromatic reweighting"), in place:
