@@ -175,6 +175,22 @@ fn rs_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The files named by `#[path = "..."]` on `#[cfg(test)]` module declarations.
+fn test_path_attrs(raw: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = raw;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        let after = rest[at + "#[cfg(test)]".len()..].trim_start();
+        if let Some(attr) = after.strip_prefix("#[path = \"") {
+            if let Some(end) = attr.find('"') {
+                out.push(attr[..end].to_string());
+            }
+        }
+        rest = &rest[at + 1..];
+    }
+    out
+}
+
 /// Top-level module -> the other top-level modules its non-test code references.
 fn crate_graph(src: &Path) -> Graph {
     let mut files = Vec::new();
@@ -203,8 +219,13 @@ fn crate_graph(src: &Path) -> Graph {
         if !tops.contains(&top) || test_only.iter().any(|t| p.starts_with(t) || p == t) {
             continue;
         }
-        let (code, test_mods) =
-            without_test_items(&code_only(&std::fs::read_to_string(p).unwrap()));
+        let raw = std::fs::read_to_string(p).unwrap();
+        // `#[cfg(test)] #[path = "x_tests.rs"] mod tests;`: the file named by the path is
+        // test-only too (code_only drops the string, so read it from the raw text)
+        for path in test_path_attrs(&raw) {
+            test_only.insert(p.parent().unwrap().join(path));
+        }
+        let (code, test_mods) = without_test_items(&code_only(&raw));
         let dir = if p.file_name().is_some_and(|n| n == "mod.rs") {
             p.parent().unwrap().to_path_buf()
         } else {

@@ -1,8 +1,8 @@
 //! Light leaving a body or the scene, as recorded by the refraction stage and binned into
 //! tallies by the detection stage (in batch order, for determinism).
 
+use super::ledger_term::{LedgerTerm, LEDGER_LEN};
 use crate::config::FaceName;
-use crate::tally::moments::{LedgerTerm, LEDGER_LEN};
 use glam::DVec3;
 use std::ops::{Index, IndexMut};
 
