@@ -1,6 +1,7 @@
-//! Rays and shapes: z-aligned convex bodies (box, cylinder, infinite slab), planar opaque
-//! surfaces, direction frames and direction samplers.
+//! Rays and shapes: z-aligned convex bodies (box, cylinder, infinite slab), the faces two of
+//! them share, planar opaque surfaces, direction frames and direction samplers.
 
+pub mod contact;
 pub mod frame;
 pub mod planar;
 pub mod sampling;

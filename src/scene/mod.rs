@@ -6,6 +6,7 @@
 
 pub mod build;
 pub mod coefficients;
+pub mod contact;
 pub mod entities;
 pub mod facts;
 pub mod field;
@@ -71,6 +72,8 @@ pub struct Scene {
     /// Media by region: 0 is the surrounding world, `i + 1` body `i`.
     pub media: Vec<Medium>,
     pub bodies: Vec<Body>,
+    /// The faces bodies share (optical contact), per body.
+    pub contacts: contact::Contacts,
     /// Sorted by descending priority (the first hit among coplanar surfaces wins).
     pub surfaces: Vec<OpaqueSurface>,
     pub sources: Vec<Source>,

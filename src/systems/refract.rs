@@ -1,6 +1,6 @@
 //! Interface refraction (docs/model.md, interfaces): at a body face, Fresnel reflection or
 //! refraction chosen stochastically (weight unchanged), total internal reflection past the
-//! critical angle; at an opaque surface, reflection (diffuse or specular) of the reflected
+//! critical angle, into the world or into a body in optical contact; at an opaque surface, reflection (diffuse or specular) of the reflected
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
 use super::roulette::roulette;
@@ -86,8 +86,10 @@ fn fresnel_choice(
     }
 }
 
-/// At face `face` of `body` from inside: refract into the world (an exit record) or reflect
-/// back in.
+/// At face `face` of `body` from inside: refract into the world or, where the face touches
+/// another body, straight into that body (optical contact: one interface between the two
+/// indices, none between equal ones), with an exit record of the face either way; or
+/// reflect back in.
 fn leave_body(
     batch: &mut PhotonBatch,
     i: usize,
@@ -98,14 +100,24 @@ fn leave_body(
     exits: &mut ExitBatch,
 ) {
     let n1 = scene.media[body as usize + 1].refractive_index;
-    let n_world = scene.media[WORLD as usize].refractive_index;
+    let into = scene
+        .contacts
+        .neighbour(body, normal, batch.pos[i])
+        .map_or(WORLD, |b| b + 1);
+    let n2 = scene.media[into as usize].refractive_index;
     let d = batch.dir[i];
-    let cos_i = d.dot(normal).clamp(0.0, 1.0);
-    match fresnel_choice(batch, i, cos_i, n1, n_world, -normal) {
+    let t = if into != WORLD && n1 == n2 {
+        // matched indices in contact: no interface, the direction is kept exactly
+        Some(d)
+    } else {
+        let cos_i = d.dot(normal).clamp(0.0, 1.0);
+        fresnel_choice(batch, i, cos_i, n1, n2, -normal)
+    };
+    match t {
         None => batch.dir[i] = reflect(d, normal),
         Some(t) => {
             batch.dir[i] = t;
-            batch.region[i] = WORLD;
+            batch.region[i] = into;
             record_exit(batch, i, ExitKind::Face { body, face }, t, exits);
         }
     }

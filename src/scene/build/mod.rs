@@ -13,6 +13,7 @@ mod surfaces;
 
 pub use super::field::MAX_VOLUME_FRACTION;
 
+use super::contact::{refuse_surfaces_on_shared_faces, Contacts};
 use super::entities::{self, Tables};
 use super::field::{fail, refractive_index, FieldError};
 use super::{RunSettings, Scene};
@@ -58,6 +59,8 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         surfaces,
         sources,
     } = Tables::from_world(&world);
+    let contacts = Contacts::find(&bodies);
+    refuse_surfaces_on_shared_faces(&bodies, &surfaces, &contacts)?;
     detectors::spawn(&mut world, c, &bodies)?;
 
     let total_power_w: f64 = sources.iter().map(|s| s.power_w).sum();
@@ -87,6 +90,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         run,
         media,
         bodies,
+        contacts,
         surfaces,
         sources,
         source_cdf,
