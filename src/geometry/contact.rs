@@ -12,8 +12,14 @@ use glam::DVec3;
 /// surface's footprint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Section {
-    Rect { lo: [f64; 2], hi: [f64; 2] },
-    Disc { centre: [f64; 2], radius: f64 },
+    Rect {
+        lo: [f64; 2],
+        hi: [f64; 2],
+    },
+    Disc {
+        centre: [f64; 2],
+        radius: f64,
+    },
     /// The whole plane (a slab).
     All,
 }
@@ -42,9 +48,16 @@ impl Section {
             (Section::Rect { lo: a0, hi: a1 }, Section::Rect { lo: b0, hi: b1 }) => {
                 overlap_1d(a0[0], a1[0], b0[0], b1[0]) && overlap_1d(a0[1], a1[1], b0[1], b1[1])
             }
-            (Section::Disc { centre: a, radius: ra }, Section::Disc { centre: b, radius: rb }) => {
-                (a[0] - b[0]).hypot(a[1] - b[1]) < ra + rb
-            }
+            (
+                Section::Disc {
+                    centre: a,
+                    radius: ra,
+                },
+                Section::Disc {
+                    centre: b,
+                    radius: rb,
+                },
+            ) => (a[0] - b[0]).hypot(a[1] - b[1]) < ra + rb,
             (Section::Rect { lo, hi }, Section::Disc { centre, radius })
             | (Section::Disc { centre, radius }, Section::Rect { lo, hi }) => {
                 // the rectangle's nearest point to the centre is strictly inside the disc
@@ -211,7 +224,11 @@ mod tests {
         assert!(!face_covers(&right, DVec3::X, DVec3::new(1.0, 0.7, 0.4)));
         let front = boxed(0.2, -1.0, 0.0, 0.8, 0.0, 1.0);
         assert!(face_covers(&front, DVec3::NEG_Y, DVec3::new(0.5, 0.0, 0.5)));
-        assert!(!face_covers(&front, DVec3::NEG_Y, DVec3::new(0.9, 0.0, 0.5)));
+        assert!(!face_covers(
+            &front,
+            DVec3::NEG_Y,
+            DVec3::new(0.9, 0.0, 0.5)
+        ));
         let s = Section::Rect {
             lo: [0.0, 0.0],
             hi: [1.0, 1.0],

@@ -91,10 +91,7 @@ pub fn refuse_surfaces_on_shared_faces(
         let plane_z = if normal.z > 0.0 { z1 } else { z0 };
         for s in surfaces {
             let f = s.planar.section();
-            if s.planar.z() == plane_z
-                && f.overlaps(&sa.section())
-                && f.overlaps(&sb.section())
-            {
+            if s.planar.z() == plane_z && f.overlaps(&sa.section()) && f.overlaps(&sb.section()) {
                 let (na, nb) = (&bodies[a as usize].name, &bodies[b as usize].name);
                 return fail(
                     format!("surface.{}", s.name),
@@ -148,7 +145,10 @@ mod tests {
         assert_eq!(c.neighbour(0, DVec3::Z, up(0.5)), Some(2));
         assert_eq!(c.neighbour(0, DVec3::Z, up(3.0)), None);
         // the bottom face of the slab touches nothing
-        assert_eq!(c.neighbour(0, DVec3::NEG_Z, DVec3::new(0.5, 0.0, 0.0)), None);
+        assert_eq!(
+            c.neighbour(0, DVec3::NEG_Z, DVec3::new(0.5, 0.0, 0.0)),
+            None
+        );
         // the cylinders' bottoms lie wholly on the slab
         assert_eq!(c.neighbour(2, DVec3::NEG_Z, up(1.9)), Some(0));
         // a cylinder's curved side touches nothing

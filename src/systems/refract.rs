@@ -316,4 +316,175 @@ refractive_index = 1.5
             }
         }
     }
+
+    /// Touching bodies (alphabetical, so body indices 0..3): `beside` (a box of n = 1.7 at
+    /// x 1-2) against the side of `upper` (a box of n = 1.5 at x -1..1), both standing on
+    /// `lower` (a slab of n = 1.7, z 0-0.5).
+    fn touching() -> Scene {
+        scene_from_toml(
+            r#"
+[grid]
+lo_nm = 500.0
+hi_nm = 510.0
+bins = 1
+[source.beam]
+kind = "pencil"
+position_mm = [0.0, 0.0, 2.0]
+direction = [0.0, 0.0, -1.0]
+power_w = 1.0
+spectrum = 1.0
+[body.beside]
+shape = "box"
+centre_mm = [1.5, 0.0]
+size_mm = [1.0, 2.0]
+z_min_mm = 0.5
+z_max_mm = 1.0
+refractive_index = 1.7
+[body.lower]
+shape = "slab"
+z_min_mm = 0.0
+z_max_mm = 0.5
+refractive_index = 1.7
+[body.upper]
+shape = "box"
+size_mm = [2.0, 2.0]
+z_min_mm = 0.5
+z_max_mm = 1.0
+refractive_index = 1.5
+"#,
+        )
+    }
+
+    const BESIDE: u16 = 0;
+    const LOWER: u16 = 1;
+    const UPPER: u16 = 2;
+
+    /// `N` photons of `body` at `pos` leaving through `face` (outward `normal`) at incidence
+    /// `cos_i`, the tangential part along `tangent`.
+    fn leaving(
+        body: u16,
+        face: FaceName,
+        pos: DVec3,
+        normal: DVec3,
+        tangent: DVec3,
+        cos_i: f64,
+        seed: u64,
+    ) -> PhotonBatch {
+        let mut b = PhotonBatch::new(1);
+        let d = normal * cos_i + tangent * (1.0 - cos_i * cos_i).sqrt();
+        for p in 0..N {
+            let rng = crate::rng::BatchRng::for_photon(seed, p as u64);
+            let i = b.push(pos, d, 1.0, 0, body + 1, p as u32, rng);
+            b.row_mut(i)[0] = 1.0;
+            b.fate[i] = Fate::AtInterface;
+            b.hit[i] = Hit::Exit { body, face, normal };
+        }
+        b
+    }
+
+    #[test]
+    fn a_shared_face_is_one_interface_between_the_two_indices() {
+        let scene = touching();
+        // (from, face, point, normal, tangent, into, n1, n2): lower's top under upper
+        // (1.7 -> 1.5, total internal reflection past sin = 1.5/1.7), lower's top beside
+        // both (-> air), upper's side against beside (1.5 -> 1.7)
+        let cases = [
+            (
+                LOWER,
+                FaceName::Top,
+                DVec3::new(0.3, 0.2, 0.5),
+                DVec3::Z,
+                DVec3::X,
+                UPPER + 1,
+                1.7,
+                1.5,
+            ),
+            (
+                LOWER,
+                FaceName::Top,
+                DVec3::new(3.0, 0.2, 0.5),
+                DVec3::Z,
+                DVec3::X,
+                WORLD,
+                1.7,
+                1.0,
+            ),
+            (
+                UPPER,
+                FaceName::Side,
+                DVec3::new(1.0, 0.2, 0.7),
+                DVec3::X,
+                DVec3::Z,
+                BESIDE + 1,
+                1.5,
+                1.7,
+            ),
+        ];
+        let tests = cases.len() * COS.len();
+        for (c, &(body, face, pos, normal, tangent, into, n1, n2)) in cases.iter().enumerate() {
+            for (a, &cos_i) in COS.iter().enumerate() {
+                let mut b = leaving(
+                    body,
+                    face,
+                    pos,
+                    normal,
+                    tangent,
+                    cos_i,
+                    90 + 10 * c as u64 + a as u64,
+                );
+                let d_in = b.dir[0];
+                let mut exits = ExitBatch::default();
+                exits.reset(1, 0, N as u64, 256);
+                refract(&mut b, &scene, &mut exits);
+                let mut reflected = 0.0;
+                for i in 0..N {
+                    let d = b.dir[i];
+                    if b.region[i] == body + 1 {
+                        reflected += 1.0;
+                        assert!((d - reflect(d_in, normal)).length() < 1e-12);
+                    } else {
+                        assert_eq!(b.region[i], into, "ends in the neighbour (or the world)");
+                        let sin_t = d.cross(normal).length();
+                        assert!((n2 * sin_t - n1 * d_in.cross(normal).length()).abs() < 1e-12);
+                        assert!(d.dot(normal) > 0.0);
+                    }
+                }
+                // every crossing is an exit record of the face it left by
+                assert_eq!(exits.len() as f64, N as f64 - reflected);
+                assert!(exits
+                    .kind
+                    .iter()
+                    .all(|k| *k == ExitKind::Face { body, face }));
+                let r = fresnel_unpolarised(cos_i, n1, n2);
+                if r >= 1.0 {
+                    assert_eq!(reflected, N as f64, "total internal reflection");
+                    continue;
+                }
+                let obs = [reflected, N as f64 - reflected];
+                let exp = [N as f64 * r, N as f64 * (1.0 - r)];
+                let res = chi2_test(&obs, &exp, 5.0, 0.01, tests);
+                assert!(res.passed, "case {c}, cos_i = {cos_i}\n{}", res.table);
+            }
+        }
+    }
+
+    #[test]
+    fn matched_indices_in_contact_have_no_interface() {
+        let scene = touching();
+        // beside (1.7) stands on lower (1.7): every photon goes straight on into lower
+        for &cos_i in &COS {
+            let (pos, down) = (DVec3::new(1.5, 0.1, 0.5), DVec3::NEG_Z);
+            let mut b = leaving(BESIDE, FaceName::Bottom, pos, down, DVec3::Y, cos_i, 7);
+            let d_in = b.dir[0];
+            let mut exits = ExitBatch::default();
+            exits.reset(1, 0, N as u64, 256);
+            refract(&mut b, &scene, &mut exits);
+            assert!(b.region.iter().all(|&r| r == LOWER + 1));
+            assert!(
+                b.dir.iter().all(|&d| d == d_in),
+                "the direction is kept exactly"
+            );
+            assert_eq!(exits.len(), N);
+        }
+    }
 }
