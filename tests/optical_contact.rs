@@ -152,6 +152,9 @@ fn two_touching_matched_slabs_reflect_and_transmit_as_one() {
         assert_eq!(a.contacts.pairs().len(), 1, "the slabs touch");
         let b = scene_from_toml(&pencil_down(&single, 40_000, 12), &ov).unwrap();
         let (ra, rb) = (run(&a, 2), run(&b, 2));
+        // every crossing keeps the weight: the books close to rounding
+        let imbalance = fluoray::report::summary::relative_imbalance(&ra.tally);
+        assert!(imbalance.abs() < 1e-9, "relative imbalance {imbalance}");
         for (k, mu) in MU_A_PER_MM.iter().enumerate() {
             let s = stack(&[interface(1.0, 1.5), layer(*mu, 1.0), interface(1.5, 1.0)]);
             // a third of the power in each bin
