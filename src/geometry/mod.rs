@@ -7,4 +7,4 @@ pub mod sampling;
 pub mod shape;
 
 pub use planar::Planar;
-pub use shape::{FaceHit, Shape};
+pub use shape::{Face, FaceHit, Shape};

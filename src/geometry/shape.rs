@@ -2,8 +2,20 @@
 //! answers two questions: where a ray from inside leaves it, and where a ray from outside
 //! enters it. Faces are named as the detectors see them: top (+z), bottom (-z), side.
 
-use crate::config::FaceName;
 use glam::DVec3;
+
+/// A face of a z-aligned body, as the detectors and exit records name it (the runtime
+/// counterpart of the config's `Face`, converted in the scene build).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Face {
+    /// +z.
+    Top,
+    /// -z.
+    Bottom,
+    /// Any face whose normal lies in the xy plane.
+    Side,
+}
 
 /// Distances below this (mm) count as "on the surface already": a ray leaving a face is not
 /// re-hit by it.
@@ -32,15 +44,15 @@ pub enum Shape {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FaceHit {
     pub t: f64,
-    pub face: FaceName,
+    pub face: Face,
     pub normal: DVec3,
 }
 
-fn z_face(dz: f64) -> (FaceName, DVec3) {
+fn z_face(dz: f64) -> (Face, DVec3) {
     if dz > 0.0 {
-        (FaceName::Top, DVec3::Z)
+        (Face::Top, DVec3::Z)
     } else {
-        (FaceName::Bottom, DVec3::NEG_Z)
+        (Face::Bottom, DVec3::NEG_Z)
     }
 }
 
@@ -129,7 +141,7 @@ impl Shape {
                         if t < best.t {
                             best = FaceHit {
                                 t,
-                                face: FaceName::Side,
+                                face: Face::Side,
                                 normal: n,
                             };
                         }
@@ -159,7 +171,7 @@ impl Shape {
                         let n = DVec3::new(hit.x - cx, hit.y - cy, 0.0).normalize_or(DVec3::X);
                         best = FaceHit {
                             t,
-                            face: FaceName::Side,
+                            face: Face::Side,
                             normal: n,
                         };
                     }
@@ -184,7 +196,7 @@ impl Shape {
                     let (a, b) = axis_interval(p[axis], d[axis], min[axis], max[axis])?;
                     if a > near {
                         near = a;
-                        hit_face = (FaceName::Side, if d[axis] > 0.0 { -n } else { n });
+                        hit_face = (Face::Side, if d[axis] > 0.0 { -n } else { n });
                     }
                     far = far.min(b);
                 }
@@ -213,7 +225,7 @@ impl Shape {
                         near = r0;
                         let h = p + d * r0;
                         let n = DVec3::new(h.x - cx, h.y - cy, 0.0).normalize_or(DVec3::X);
-                        hit_face = (FaceName::Side, n);
+                        hit_face = (Face::Side, n);
                     }
                     far = far.min(r1);
                 }
@@ -250,18 +262,18 @@ mod tests {
         let s = cyl();
         let h = s.entry(DVec3::new(0.3, 0.2, 0.0), DVec3::Z).unwrap();
         assert!((h.t - 0.005).abs() < 1e-12);
-        assert_eq!(h.face, FaceName::Bottom);
+        assert_eq!(h.face, Face::Bottom);
         assert_eq!(h.normal, DVec3::NEG_Z);
         let e = s.exit(DVec3::new(0.3, 0.2, 0.1), DVec3::Z);
-        assert_eq!(e.face, FaceName::Top);
+        assert_eq!(e.face, Face::Top);
         assert!((e.t - 0.155).abs() < 1e-12);
         let e = s.exit(DVec3::new(0.0, 0.0, 0.1), DVec3::X);
-        assert_eq!(e.face, FaceName::Side);
+        assert_eq!(e.face, Face::Side);
         assert!((e.t - 1.25).abs() < 1e-12);
         assert!((e.normal - DVec3::X).length() < 1e-12);
         // from the side, outside
         let h = s.entry(DVec3::new(-3.0, 0.0, 0.1), DVec3::X).unwrap();
-        assert_eq!(h.face, FaceName::Side);
+        assert_eq!(h.face, Face::Side);
         assert!((h.t - 1.75).abs() < 1e-12);
         // misses above
         assert!(s.entry(DVec3::new(-3.0, 0.0, 0.3), DVec3::X).is_none());
@@ -277,13 +289,13 @@ mod tests {
         };
         let d = DVec3::new(1.0, 0.0, 0.2).normalize();
         let h = b.entry(DVec3::new(-2.0, 0.0, 0.1), d).unwrap();
-        assert_eq!(h.face, FaceName::Side);
+        assert_eq!(h.face, Face::Side);
         assert_eq!(h.normal, DVec3::NEG_X);
         let e = b.exit(
             DVec3::new(0.0, 0.0, 0.5),
             DVec3::new(0.2, 0.0, 1.0).normalize(),
         );
-        assert_eq!(e.face, FaceName::Top);
+        assert_eq!(e.face, Face::Top);
         let s = Shape::Slab { z0: 0.0, z1: 0.2 };
         assert!(s.entry(DVec3::new(5.0, 5.0, -1.0), DVec3::X).is_none());
         let h = s.entry(DVec3::new(5.0, 5.0, -1.0), DVec3::Z).unwrap();

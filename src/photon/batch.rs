@@ -3,7 +3,7 @@
 //! one; the packet's power is `weight` times the row). Each photon carries its own random
 //! stream and its index in the batch (its ledger row), both moving with it at compaction.
 
-use crate::config::FaceName;
+use crate::geometry::Face;
 use crate::rng::BatchRng;
 use glam::DVec3;
 
@@ -27,13 +27,13 @@ pub enum Hit {
     /// Leaving body `body` through `face` (outward normal).
     Exit {
         body: u16,
-        face: FaceName,
+        face: Face,
         normal: DVec3,
     },
     /// Entering body `body` through `face` (outward normal of the body).
     Enter {
         body: u16,
-        face: FaceName,
+        face: Face,
         normal: DVec3,
     },
     /// Striking opaque surface `surface` travelling along -z (`from_above`) or +z.

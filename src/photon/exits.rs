@@ -1,7 +1,7 @@
 //! Light leaving a body or the scene, as recorded by the refraction stage and binned into
 //! tallies by the detection stage (in batch order, for determinism).
 
-use crate::config::FaceName;
+use crate::geometry::Face;
 use crate::tally::moments::{LedgerTerm, LEDGER_LEN};
 use glam::DVec3;
 use std::ops::{Index, IndexMut};
@@ -9,7 +9,7 @@ use std::ops::{Index, IndexMut};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ExitKind {
     /// Refracted out of `body` through `face`.
-    Face { body: u16, face: FaceName },
+    Face { body: u16, face: Face },
     /// Left the scene towards infinity.
     Escape,
 }

@@ -25,8 +25,8 @@ pub use source::{Source, SourceShape};
 pub use surface::OpaqueSurface;
 
 use crate::colour::BinnedCmf;
-use crate::config::{Estimator, FaceName};
-use crate::geometry::Shape;
+use crate::config::Estimator;
+use crate::geometry::{Face, Shape};
 use crate::medium::Medium;
 use crate::spectrum::SpectralGrid;
 use crate::tally::{FigureSet, TallyLayout};
@@ -96,7 +96,7 @@ impl Scene {
         crate::tally::FixedScale::for_run(self.total_power_w, self.run.photons, max_rate)
     }
 
-    pub fn body_face_name(&self, body: u16, face: FaceName) -> String {
+    pub fn body_face_name(&self, body: u16, face: Face) -> String {
         format!("{}.{:?}", self.bodies[body as usize].name, face).to_lowercase()
     }
 }

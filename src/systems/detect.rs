@@ -5,10 +5,9 @@
 //! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
 //! the collecting thread in batch order.
 
-use crate::config::Hemisphere;
 use crate::photon::{ExitBatch, ExitKind};
 use crate::scene::Scene;
-use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::layout::{Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{BatchTally, DetectorSpec, RunTally, COMPONENTS};
 
 /// Bin a whole batch (its records ordered by `ExitBatch::order_by_photon`) block by block

@@ -4,8 +4,9 @@
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
 use super::roulette::roulette;
-use crate::config::{FaceName, ReflectionKind};
+use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
+use crate::geometry::Face;
 use crate::optics::fresnel::fresnel_unpolarised;
 use crate::optics::reflect::{reflect, refract as snell};
 use crate::photon::batch::WORLD;
@@ -93,7 +94,7 @@ fn leave_body(
     i: usize,
     scene: &Scene,
     body: u16,
-    face: FaceName,
+    face: Face,
     normal: DVec3,
     exits: &mut ExitBatch,
 ) {
@@ -237,13 +238,13 @@ refractive_index = 1.5
             b.hit[i] = if leaving {
                 Hit::Exit {
                     body: 0,
-                    face: FaceName::Top,
+                    face: Face::Top,
                     normal: DVec3::Z,
                 }
             } else {
                 Hit::Enter {
                     body: 0,
-                    face: FaceName::Top,
+                    face: Face::Top,
                     normal: DVec3::Z,
                 }
             };

@@ -1,8 +1,19 @@
 //! Where each detector's cells live in the flat tally array. Every cell group ("block") is
 //! one spectrum of `bins` values, so detectors are spectral everywhere.
 
-use crate::config::{FaceName, Hemisphere};
+use crate::geometry::Face;
 use serde::Serialize;
+
+/// The half-space of directions an escape_hemisphere detector collects (the runtime
+/// counterpart of the config's `Hemisphere`, converted in the scene build).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Hemisphere {
+    /// Travelling towards +z (d.z >= 0).
+    Up,
+    /// Travelling towards -z.
+    Down,
+}
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum DetectorSpec {
@@ -10,7 +21,7 @@ pub enum DetectorSpec {
     /// [x0, x1] x [y0, y1] mm.
     SurfaceMap {
         body: u16,
-        face: FaceName,
+        face: Face,
         nx: usize,
         ny: usize,
         x0: f64,
@@ -19,7 +30,7 @@ pub enum DetectorSpec {
         y1: f64,
     },
     /// Spectrum leaving `body` through `face`.
-    SurfaceSpectrum { body: u16, face: FaceName },
+    SurfaceSpectrum { body: u16, face: Face },
     /// Spectrum leaving the scene per polar-angle bin (0-180 degrees from +z).
     EscapeAngle { bins: usize },
     /// Spectrum leaving the scene into one hemisphere: block 0 its direct (never

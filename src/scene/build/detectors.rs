@@ -1,12 +1,12 @@
 //! `[detector.*]` -> detector entities (checked against the bodies they name), and the
 //! figures every run reports: escaped, escaped_direct, emitted, and each detector's.
 
-use crate::config::{Config, DetectorConfig, DetectorKind, FaceName};
-use crate::geometry::Shape;
+use crate::config::{self, Config, DetectorConfig, DetectorKind};
+use crate::geometry::{Face, Shape};
 use crate::scene::entities::{Name, Order};
 use crate::scene::field::{fail, required, FieldError};
 use crate::scene::Body;
-use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::layout::{Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
 
 /// Spawn one entity per detector; `bodies` is the built bodies table.
@@ -49,6 +49,25 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
     figures
 }
 
+impl From<config::FaceName> for Face {
+    fn from(f: config::FaceName) -> Self {
+        match f {
+            config::FaceName::Top => Face::Top,
+            config::FaceName::Bottom => Face::Bottom,
+            config::FaceName::Side => Face::Side,
+        }
+    }
+}
+
+impl From<config::Hemisphere> for Hemisphere {
+    fn from(h: config::Hemisphere) -> Self {
+        match h {
+            config::Hemisphere::Up => Hemisphere::Up,
+            config::Hemisphere::Down => Hemisphere::Down,
+        }
+    }
+}
+
 /// The body a surface detector names, with its index.
 fn body_of<'a>(
     p: &str,
@@ -65,14 +84,15 @@ fn body_of<'a>(
         .ok_or_else(|| FieldError::new(f, format!("= '{name}': no such body")))
 }
 
-fn face_of(p: &str, d: &DetectorConfig, b: &Body) -> Result<FaceName, FieldError> {
+fn face_of(p: &str, d: &DetectorConfig, b: &Body) -> Result<Face, FieldError> {
     let f = format!("{p}.face");
-    let face = required(
+    let face: Face = required(
         &f,
         d.face,
         "surface detectors name a face: top, bottom or side",
-    )?;
-    if face == FaceName::Side && matches!(b.shape, Shape::Slab { .. }) {
+    )?
+    .into();
+    if face == Face::Side && matches!(b.shape, Shape::Slab { .. }) {
         return fail(f, "a slab has no side face");
     }
     Ok(face)
@@ -81,7 +101,7 @@ fn face_of(p: &str, d: &DetectorConfig, b: &Body) -> Result<FaceName, FieldError
 fn surface_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
     let (bi, b) = body_of(p, d, bodies)?;
     let face = face_of(p, d, b)?;
-    if face == FaceName::Side {
+    if face == Face::Side {
         return fail(format!("{p}.face"), "a map covers a top or bottom face");
     }
     let (lo, hi) = b.shape.bounds();
@@ -137,7 +157,9 @@ fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec
                 d.hemisphere,
                 "an escape_hemisphere detector names its hemisphere: up or down",
             )?;
-            DetectorSpec::EscapeHemisphere { hemisphere }
+            DetectorSpec::EscapeHemisphere {
+                hemisphere: hemisphere.into(),
+            }
         }
     })
 }
