@@ -52,6 +52,28 @@ pub fn finite3(field: &str, v: [f64; 3]) -> Result<DVec3, FieldError> {
     }
 }
 
+/// A 2-vector (a centre or position) whose components are all finite.
+pub fn finite2(field: &str, v: [f64; 2]) -> Result<[f64; 2], FieldError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v)
+    } else {
+        fail(field, format!("= {v:?}: must be finite"))
+    }
+}
+
+/// A 2-vector of sizes whose components are all finite and positive (NaN fails: the check
+/// is per component, not of their minimum, which `f64::min` would take past a NaN).
+pub fn positive2(field: &str, v: [f64; 2]) -> Result<[f64; 2], FieldError> {
+    if v.iter().all(|x| x.is_finite() && *x > 0.0) {
+        Ok(v)
+    } else {
+        fail(
+            field,
+            format!("= {v:?}: each side must be a positive, finite length"),
+        )
+    }
+}
+
 /// A refractive index (finite, at least 1).
 pub fn refractive_index(field: &str, n: f64) -> Result<f64, FieldError> {
     if n.is_finite() && n >= 1.0 {
@@ -78,6 +100,18 @@ mod tests {
         assert_eq!(e.message, "= 0: must be a positive length or value");
         assert!(positive("a", f64::INFINITY).is_err());
         assert!(finite3("p", [0.0, f64::NAN, 1.0]).is_err());
+        assert_eq!(finite2("c", [1.0, -2.0]), Ok([1.0, -2.0]));
+        assert!(finite2("c", [f64::INFINITY, 0.0]).is_err());
+        assert_eq!(positive2("s", [1.0, 2.0]), Ok([1.0, 2.0]));
+        for bad in [
+            [f64::NAN, 1.0],
+            [1.0, f64::NAN],
+            [f64::INFINITY, 1.0],
+            [1.0, 0.0],
+        ] {
+            let e = positive2("s.size_mm", bad).unwrap_err();
+            assert_eq!(e.field, "s.size_mm", "{bad:?}");
+        }
         assert_eq!(refractive_index("n", 1.0), Ok(1.0));
         assert_eq!(
             refractive_index("n", 0.9).unwrap_err().message,

@@ -7,7 +7,9 @@ use crate::geometry::Shape;
 use crate::medium::{Medium, PhaseModel};
 use crate::scene::entities::{self, Name, Region};
 use crate::scene::facts::{GrainFacts, MediumFacts};
-use crate::scene::field::{fail, positive, refractive_index, required, FieldError};
+use crate::scene::field::{
+    fail, finite2, positive, positive2, refractive_index, required, FieldError,
+};
 use crate::scene::spectra::per_bin;
 use crate::scene::yields::YieldInput;
 use crate::scene::{coefficients, grains, Body};
@@ -69,6 +71,14 @@ pub fn spawn(
 
 fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, FieldError> {
     let (z0, z1) = (b.z_min_mm, b.z_max_mm);
+    for (f, z) in [("z_min_mm", z0), ("z_max_mm", z1)] {
+        if z.is_nan() {
+            return fail(
+                format!("{p}.{f}"),
+                "= NaN: must be a number (or inf for a slab)",
+            );
+        }
+    }
     if !(z1 > z0) {
         return fail(
             format!("{p}.z_max_mm"),
@@ -84,15 +94,11 @@ fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, FieldError> {
             format!("= {z0}, z_max_mm = {z1}: only a slab may be semi-infinite, on one side"),
         );
     }
-    let [cx, cy] = b.centre_mm;
+    let [cx, cy] = finite2(&format!("{p}.centre_mm"), b.centre_mm)?;
     Ok(match b.shape {
         ShapeKind::Box => {
-            let s = required(
-                &format!("{p}.size_mm"),
-                b.size_mm,
-                "a box needs size_mm = [x, y]",
-            )?;
-            positive(&format!("{p}.size_mm"), s[0].min(s[1]))?;
+            let f = format!("{p}.size_mm");
+            let s = positive2(&f, required(&f, b.size_mm, "a box needs size_mm = [x, y]")?)?;
             Shape::Box {
                 min: DVec3::new(cx - s[0] / 2.0, cy - s[1] / 2.0, z0),
                 max: DVec3::new(cx + s[0] / 2.0, cy + s[1] / 2.0, z1),

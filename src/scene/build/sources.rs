@@ -6,7 +6,7 @@ use crate::colour::BinnedCmf;
 use crate::config::{Config, SourceConfig, SourceKind};
 use crate::scene::entities::{Name, Order};
 use crate::scene::facts::SourceFacts;
-use crate::scene::field::{fail, finite3, positive, required, FieldError};
+use crate::scene::field::{fail, finite3, positive, positive2, required, FieldError};
 use crate::scene::spectra::{resolve, SpectralFn};
 use crate::scene::{Source, SourceShape};
 use crate::spectrum::SpectralGrid;
@@ -68,12 +68,9 @@ fn shape(p: &str, s: &SourceConfig) -> Result<SourceShape, FieldError> {
     let pos = finite3(&format!("{p}.position_mm"), s.position_mm)?;
     Ok(match s.kind {
         SourceKind::Rectangle => {
-            let sz = required(
-                &format!("{p}.size_mm"),
-                s.size_mm,
-                "a rectangle source needs size_mm = [x, y]",
-            )?;
-            positive(&format!("{p}.size_mm"), sz[0].min(sz[1]))?;
+            let f = format!("{p}.size_mm");
+            let sz = required(&f, s.size_mm, "a rectangle source needs size_mm = [x, y]")?;
+            let sz = positive2(&f, sz)?;
             let normal = match s.normal {
                 None => DVec3::Z,
                 Some([x, y, z]) if x == 0.0 && y == 0.0 && z != 0.0 && z.is_finite() => {

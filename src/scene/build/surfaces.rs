@@ -4,7 +4,7 @@
 use crate::config::{Config, SurfaceConfig, SurfaceShape};
 use crate::geometry::Planar;
 use crate::scene::entities::{self, Name};
-use crate::scene::field::{fail, finite3, positive, required, FieldError};
+use crate::scene::field::{fail, finite3, positive, positive2, required, FieldError};
 use crate::scene::spectra::per_bin;
 use crate::scene::OpaqueSurface;
 use crate::spectrum::SpectralGrid;
@@ -48,8 +48,10 @@ fn planar(p: &str, s: &SurfaceConfig) -> Result<Planar, FieldError> {
     Ok(match s.shape {
         SurfaceShape::Rectangle => {
             let f = format!("{p}.size_mm");
-            let sz = required(&f, s.size_mm, "a rectangle needs size_mm = [x, y]")?;
-            positive(&f, sz[0].min(sz[1]))?;
+            let sz = positive2(
+                &f,
+                required(&f, s.size_mm, "a rectangle needs size_mm = [x, y]")?,
+            )?;
             Planar::Rectangle {
                 centre: pos,
                 half: [sz[0] / 2.0, sz[1] / 2.0],
