@@ -12,6 +12,7 @@ pub mod field;
 pub mod grains;
 pub mod hash;
 pub mod load;
+pub mod names;
 pub mod source;
 pub mod spectra;
 pub mod surface;

@@ -8,16 +8,19 @@ mod bodies;
 mod colour;
 mod detectors;
 mod grid;
+mod memory;
 mod sources;
 mod surfaces;
 
 pub use super::field::MAX_VOLUME_FRACTION;
+pub use memory::{tally_bytes, BYTES_PER_CELL, MAX_TALLY_BYTES};
 
 use super::entities::{self, Tables};
 use super::field::{fail, refractive_index, FieldError};
+use super::names;
 use super::{RunSettings, Scene};
 use crate::colour::BinnedCmf;
-use crate::config::{LoadedConfig, RunConfig};
+use crate::config::{Config, LoadedConfig, RunConfig};
 use crate::error::Error;
 use crate::tally::TallyLayout;
 
@@ -36,6 +39,7 @@ pub fn build_scene(loaded: &LoadedConfig) -> Result<Scene, Error> {
 fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     let c = &loaded.config;
     let dir = loaded.dir.as_path();
+    check_names(c, &loaded.name)?;
     let run = run_settings(&c.run)?;
     refractive_index("world.refractive_index", c.world.refractive_index)?;
 
@@ -70,6 +74,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         })
         .collect();
     let layout = TallyLayout::new(grid.bins, entities::detector_specs(&world));
+    memory::check(&layout)?;
     let mut figures = detectors::figures(&layout);
     let colour = c
         .colour
@@ -97,6 +102,25 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         colour,
         entities: world,
     })
+}
+
+/// Every named object's name is a plain identifier; detectors' names (their files' stems)
+/// are none of the run's own output files. Checked first: nothing is read or traced
+/// for a scene that would write outside its output directory.
+fn check_names(c: &Config, scene_name: &str) -> Result<(), FieldError> {
+    for name in c.source.keys() {
+        names::check_name("source", name)?;
+    }
+    for name in c.body.keys() {
+        names::check_name("body", name)?;
+    }
+    for name in c.surface.keys() {
+        names::check_name("surface", name)?;
+    }
+    for name in c.detector.keys() {
+        names::check_detector_name(name, scene_name)?;
+    }
+    Ok(())
 }
 
 fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
