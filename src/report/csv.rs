@@ -1,12 +1,36 @@
 //! CSV outputs: exit spectra per bin, maps per pixel, escape by polar angle. Every value
-//! has its standard error beside it.
+//! has its standard error beside it. A value that does not exist (the chromaticity of a bin
+//! that holds no light, the standard error of a single block) is an empty field, never a
+//! literal NaN. Files are named by plain names only (`output_path`).
 
 use crate::error::Error;
 use crate::scene::Scene;
 use crate::tally::layout::{BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{DetectorSlot, DetectorSpec, RunTally};
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// `out_dir/<stem>.<ext>` for a detector's (or other named) output. The scene build admits
+/// only plain names (`scene::names`); this refuses anything else again, so that no name can
+/// ever place a file outside `out_dir` or over another.
+pub fn output_path(out_dir: &Path, stem: &str, ext: &str) -> Result<PathBuf, Error> {
+    if !crate::scene::names::is_plain(stem) {
+        return Err(Error::input(format!(
+            "{}: refusing to write output {stem:?}: not a plain name",
+            out_dir.display()
+        )));
+    }
+    Ok(out_dir.join(format!("{stem}.{ext}")))
+}
+
+/// `v` formatted by `f`, or an empty field if it is not finite.
+fn finite_or_empty(v: f64, f: impl Fn(f64) -> String) -> String {
+    if v.is_finite() {
+        f(v)
+    } else {
+        String::new()
+    }
+}
 
 /// spectra.csv: per bin, power (W) emitted, escaped, escaped direct, per surface spectrum
 /// detector, and the direct and diffuse parts of escape_hemisphere detectors, each with
@@ -110,11 +134,31 @@ pub fn write_angles(
         let xy = scene.cmf.xyz(cells).chromaticity().unwrap_or([f64::NAN; 2]);
         let _ = writeln!(
             s,
-            "{lo:.3},{hi:.3},{p:.6e},{se:.3e},{:.6e},{:.5},{:.5}",
+            "{lo:.3},{hi:.3},{p:.6e},{},{:.6e},{},{}",
+            finite_or_empty(se, |v| format!("{v:.3e}")),
             p / solid,
-            xy[0],
-            xy[1]
+            finite_or_empty(xy[0], |v| format!("{v:.5}")),
+            finite_or_empty(xy[1], |v| format!("{v:.5}"))
         );
     }
     crate::io::write_atomic(path, s.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_paths_join_only_plain_names() {
+        let out = Path::new("/o");
+        assert_eq!(
+            output_path(out, "top_map", "csv").unwrap(),
+            out.join("top_map.csv")
+        );
+        for bad in ["../x", "/etc/x", "a/b", "", "a\0b", ".x"] {
+            assert!(output_path(out, bad, "csv").is_err(), "{bad:?}");
+        }
+        assert_eq!(finite_or_empty(f64::NAN, |v| v.to_string()), "");
+        assert_eq!(finite_or_empty(1.5, |v| v.to_string()), "1.5");
+    }
 }

@@ -35,13 +35,13 @@ pub fn write_outputs(
                     scene,
                     &result.tally,
                     d,
-                    &out_dir.join(format!("{}.png", d.name)),
+                    &csv::output_path(out_dir, &d.name, "png")?,
                 )?;
                 csv::write_map(
                     scene,
                     &result.tally,
                     d,
-                    &out_dir.join(format!("{}.csv", d.name)),
+                    &csv::output_path(out_dir, &d.name, "csv")?,
                 )?;
             }
             crate::tally::DetectorSpec::EscapeAngle { .. } => {
@@ -49,7 +49,7 @@ pub fn write_outputs(
                     scene,
                     &result.tally,
                     d,
-                    &out_dir.join(format!("{}.csv", d.name)),
+                    &csv::output_path(out_dir, &d.name, "csv")?,
                 )?;
             }
             crate::tally::DetectorSpec::SurfaceSpectrum { .. }
