@@ -4,7 +4,9 @@
 //! them on stderr; summary.json lists them under `warnings`. Thresholds are constants here,
 //! each with its reason, so that tests can build scenes on either side of them.
 
+pub mod excitation;
 pub mod extinction;
+pub mod grain_size;
 pub mod lines;
 pub mod packing;
 pub mod trapping;
@@ -48,6 +50,8 @@ pub fn scene_warnings(scene: &Scene) -> Vec<Warning> {
     let mut w = packing::check(scene);
     w.extend(lines::check(scene));
     w.extend(extinction::check_scene(scene));
+    w.extend(excitation::check(scene));
+    w.extend(grain_size::check(scene));
     w
 }
 

@@ -69,10 +69,7 @@ impl YieldInput {
             },
             (_, text) => {
                 let text = text.as_ref().map_or("", |(_, t)| t);
-                let ex: Vec<f64> = data_lines(text)
-                    .skip(1)
-                    .filter_map(|l| l.split(',').next()?.trim().parse().ok())
-                    .collect();
+                let ex = excitation_nm(text);
                 FluorescenceFacts {
                     emission_fwhm_nm: summed_emission_fwhm_nm(text),
                     excitation: match (ex.first(), ex.last()) {
@@ -110,7 +107,22 @@ impl YieldInput {
             ),
             (YieldConfig::Csv(_), None) => unreachable!("read() keeps every CSV's text"),
         };
-        m.map_err(FieldError::at(format!("{r}.yield_matrix")))
+        let m = m.map_err(FieldError::at(format!("{r}.yield_matrix")))?;
+        // checked after the rows parse, so that a bad row is reported as such
+        if let Some((full, text)) = &self.csv {
+            if let [only] = excitation_nm(text)[..] {
+                return fail(
+                    format!("{r}.yield_matrix"),
+                    format!(
+                        "{}: one excitation row ({only} nm): the matrix is interpolated \
+                         between rows, so a single row re-emits nothing; give at least two \
+                         rows spanning the absorbing range",
+                        full.display()
+                    ),
+                );
+            }
+        }
+        Ok(m)
     }
 }
 
@@ -118,6 +130,15 @@ fn data_lines(text: &str) -> impl Iterator<Item = &str> {
     text.lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('#'))
+}
+
+/// The excitation wavelengths of an excitation-emission CSV's rows (unreadable cells
+/// skipped, as in `csv_header`).
+fn excitation_nm(text: &str) -> Vec<f64> {
+    data_lines(text)
+        .skip(1)
+        .filter_map(|l| l.split(',').next()?.trim().parse().ok())
+        .collect()
 }
 
 /// The emission wavelengths of an excitation-emission CSV's header (`label, nm...`); cells
@@ -169,5 +190,28 @@ mod tests {
             input.facts().excitation,
             ExcitationCoverage::RangeNm(450.0, 460.0)
         );
+    }
+
+    #[test]
+    fn a_matrix_with_one_excitation_row_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("one.csv"), "ex,500,510\n450,0.01,0.01\n").unwrap();
+        let fl: FluorescenceConfig = toml::from_str("yield_matrix = \"one.csv\"").unwrap();
+        let grid = SpectralGrid::new(400.0, 700.0, 30).unwrap();
+        let input = YieldInput::read("body.b.phosphor.fluorescence", &fl, dir.path()).unwrap();
+        let e = input.matrix(&grid).expect_err("refused");
+        assert_eq!(e.field, "body.b.phosphor.fluorescence.yield_matrix");
+        assert!(
+            e.message.contains("one excitation row (450 nm)"),
+            "{}",
+            e.message
+        );
+        std::fs::write(
+            dir.path().join("one.csv"),
+            "ex,500,510\n450,0.01,0\n460,0.01,0\n",
+        )
+        .unwrap();
+        let input = YieldInput::read("f", &fl, dir.path()).unwrap();
+        assert!(input.matrix(&grid).is_ok());
     }
 }
