@@ -1,5 +1,7 @@
 //! Serde types of the scene file. Named objects are tables keyed by their name
-//! (`[body.cap]`, `[source.die]`), so a dotted path names every scalar.
+//! (`[body.cap]`, `[source.die]`), so a dotted path names every scalar. A name is a plain
+//! identifier (`[A-Za-z_][A-Za-z0-9_-]*`): a detector's name is also the stem of its output
+//! files; the scene build refuses any other (`scene::names`).
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -434,7 +436,8 @@ pub struct DetectorConfig {
     pub hemisphere: Option<Hemisphere>,
 }
 
-/// The half-space of directions an escape_hemisphere detector collects.
+/// The half-space of directions an escape_hemisphere detector collects (as written; the
+/// build converts it to the tally's `tally::layout::Hemisphere`).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Hemisphere {
@@ -459,6 +462,7 @@ pub enum DetectorKind {
     EscapeHemisphere,
 }
 
+/// A body face as written; the build converts it to `geometry::Face`.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[serde(rename_all = "snake_case")]
 pub enum FaceName {
