@@ -2,14 +2,14 @@
 //! tallies by the detection stage (in batch order, for determinism).
 
 use super::ledger_term::{LedgerTerm, LEDGER_LEN};
-use crate::config::FaceName;
+use crate::geometry::Face;
 use glam::DVec3;
 use std::ops::{Index, IndexMut};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ExitKind {
     /// Refracted out of `body` through `face`.
-    Face { body: u16, face: FaceName },
+    Face { body: u16, face: Face },
     /// Left the scene towards infinity.
     Escape,
 }

@@ -62,13 +62,7 @@ impl YieldInput {
             },
             (_, text) => {
                 let text = text.as_ref().map_or("", |(_, t)| t);
-                let ex: Vec<f64> = crate::io::csv::Csv::parse(text, "").map_or_else(
-                    |_| Vec::new(),
-                    |csv| {
-                        let rows = csv.rows.iter().skip(1);
-                        rows.filter_map(|r| csv.number(r, 0).ok()).collect()
-                    },
-                );
+                let ex = excitation_nm(text);
                 FluorescenceFacts {
                     emission_fwhm_nm: summed_emission_fwhm_nm(text),
                     excitation: match (ex.first(), ex.last()) {
@@ -106,8 +100,35 @@ impl YieldInput {
             ),
             (YieldConfig::Csv(_), None) => unreachable!("read() keeps every CSV's text"),
         };
-        m.map_err(FieldError::at(format!("{r}.yield_matrix")))
+        let m = m.map_err(FieldError::at(format!("{r}.yield_matrix")))?;
+        // checked after the rows parse, so that a bad row is reported as such
+        if let Some((full, text)) = &self.csv {
+            if let [only] = excitation_nm(text)[..] {
+                return fail(
+                    format!("{r}.yield_matrix"),
+                    format!(
+                        "{}: one excitation row ({only} nm): the matrix is interpolated \
+                         between rows, so a single row re-emits nothing; give at least two \
+                         rows spanning the absorbing range",
+                        full.display()
+                    ),
+                );
+            }
+        }
+        Ok(m)
     }
+}
+
+/// The excitation wavelengths of an excitation-emission CSV's rows (unreadable cells
+/// skipped; the matrix's own parser refuses them later).
+fn excitation_nm(text: &str) -> Vec<f64> {
+    crate::io::csv::Csv::parse(text, "").map_or_else(
+        |_| Vec::new(),
+        |csv| {
+            let rows = csv.rows.iter().skip(1);
+            rows.filter_map(|r| csv.number(r, 0).ok()).collect()
+        },
+    )
 }
 
 /// FWHM of the summed rows of an excitation-emission CSV, nm.
@@ -136,5 +157,28 @@ mod tests {
             input.facts().excitation,
             ExcitationCoverage::RangeNm(450.0, 460.0)
         );
+    }
+
+    #[test]
+    fn a_matrix_with_one_excitation_row_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("one.csv"), "ex,500,510\n450,0.01,0.01\n").unwrap();
+        let fl: FluorescenceConfig = toml::from_str("yield_matrix = \"one.csv\"").unwrap();
+        let grid = SpectralGrid::new(400.0, 700.0, 30).unwrap();
+        let input = YieldInput::read("body.b.phosphor.fluorescence", &fl, dir.path()).unwrap();
+        let e = input.matrix(&grid).expect_err("refused");
+        assert_eq!(e.field, "body.b.phosphor.fluorescence.yield_matrix");
+        assert!(
+            e.message.contains("one excitation row (450 nm)"),
+            "{}",
+            e.message
+        );
+        std::fs::write(
+            dir.path().join("one.csv"),
+            "ex,500,510\n450,0.01,0\n460,0.01,0\n",
+        )
+        .unwrap();
+        let input = YieldInput::read("f", &fl, dir.path()).unwrap();
+        assert!(input.matrix(&grid).is_ok());
     }
 }

@@ -4,8 +4,9 @@
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
 use super::roulette::roulette;
-use crate::config::{FaceName, ReflectionKind};
+use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
+use crate::geometry::Face;
 use crate::optics::fresnel::fresnel_unpolarised;
 use crate::optics::reflect::{reflect, refract as snell};
 use crate::photon::batch::WORLD;
@@ -95,7 +96,7 @@ fn leave_body(
     i: usize,
     scene: &Scene,
     body: u16,
-    face: FaceName,
+    face: Face,
     normal: DVec3,
     exits: &mut ExitBatch,
 ) {
@@ -249,13 +250,13 @@ refractive_index = 1.5
             b.hit[i] = if leaving {
                 Hit::Exit {
                     body: 0,
-                    face: FaceName::Top,
+                    face: Face::Top,
                     normal: DVec3::Z,
                 }
             } else {
                 Hit::Enter {
                     body: 0,
-                    face: FaceName::Top,
+                    face: Face::Top,
                     normal: DVec3::Z,
                 }
             };
@@ -363,7 +364,7 @@ refractive_index = 1.5
     /// `cos_i`, the tangential part along `tangent`.
     fn leaving(
         body: u16,
-        face: FaceName,
+        face: Face,
         pos: DVec3,
         normal: DVec3,
         tangent: DVec3,
@@ -391,7 +392,7 @@ refractive_index = 1.5
         let cases = [
             (
                 LOWER,
-                FaceName::Top,
+                Face::Top,
                 DVec3::new(0.3, 0.2, 0.5),
                 DVec3::Z,
                 DVec3::X,
@@ -401,7 +402,7 @@ refractive_index = 1.5
             ),
             (
                 LOWER,
-                FaceName::Top,
+                Face::Top,
                 DVec3::new(3.0, 0.2, 0.5),
                 DVec3::Z,
                 DVec3::X,
@@ -411,7 +412,7 @@ refractive_index = 1.5
             ),
             (
                 UPPER,
-                FaceName::Side,
+                Face::Side,
                 DVec3::new(1.0, 0.2, 0.7),
                 DVec3::X,
                 DVec3::Z,
@@ -474,7 +475,7 @@ refractive_index = 1.5
         // beside (1.7) stands on lower (1.7): every photon goes straight on into lower
         for &cos_i in &COS {
             let (pos, down) = (DVec3::new(1.5, 0.1, 0.5), DVec3::NEG_Z);
-            let mut b = leaving(BESIDE, FaceName::Bottom, pos, down, DVec3::Y, cos_i, 7);
+            let mut b = leaving(BESIDE, Face::Bottom, pos, down, DVec3::Y, cos_i, 7);
             let d_in = b.dir[0];
             let mut exits = ExitBatch::default();
             exits.reset(1, 0, N as u64, 256);
