@@ -1,48 +1,113 @@
-//! A digest of the tally arrays (FNV-1a 64 over their bit patterns), so that runs can be
-//! compared bit for bit across thread counts, shards and merges.
+//! The one digest of a tally (FNV-1a 64 over the bit patterns of everything that defines its
+//! figures), so that runs can be compared bit for bit across thread counts, shards and
+//! merges. `run`, `merge` and `report` all print this digest of the tally as stored (never
+//! of a copy scaled to the whole run). The batch ranges are left out: they count the
+//! engine's batches, which differ between batch sizes that give the same tally; the photon
+//! and block counts that the figures depend on are in.
 
 use super::RunTally;
 
 const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
 
-fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(FNV_PRIME);
+struct Fnv(u64);
+
+impl Fnv {
+    fn bytes(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= *b as u64;
+            self.0 = self.0.wrapping_mul(FNV_PRIME);
+        }
     }
-    h
+    fn u64(&mut self, v: u64) {
+        self.bytes(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.u64(v.to_bits());
+    }
+    fn ints(&mut self, v: &[i128]) {
+        self.u64(v.len() as u64);
+        for x in v {
+            self.bytes(&x.to_le_bytes());
+        }
+    }
 }
 
-/// Hex digest of sums, sums of squares, ledger, figure groups and photon count.
+/// Hex digest of the layout (bins, figure count), the fixed-point units of every sum
+/// (`scale`, the figures' `unit`), the sums and sums of squares of cells and ledger, the
+/// figure groups, and the photon and block counts.
 pub fn tally_digest(t: &RunTally) -> String {
-    let mut h = FNV_OFFSET;
-    let all = t
-        .sum
-        .iter()
-        .chain(&t.sum_sq_per_n)
-        .chain(&t.ledger_sum)
-        .chain(&t.ledger_sum_sq_per_n)
-        .chain(&t.figures.values);
-    for v in all {
-        h = fnv(h, &v.to_le_bytes());
+    let mut h = Fnv(FNV_OFFSET);
+    h.u64(t.bins as u64);
+    let s = &t.scale;
+    for unit in [
+        s.power_w,
+        s.power_sq,
+        s.photons,
+        s.photons_sq,
+        s.count,
+        s.count_sq,
+    ] {
+        h.f64(unit);
     }
+    h.ints(&t.sum);
+    h.ints(&t.sum_sq_per_n);
+    h.ints(&t.ledger_sum);
+    h.ints(&t.ledger_sum_sq_per_n);
+    h.u64(t.figures.figures as u64);
+    h.f64(t.figures.unit);
+    h.ints(&t.figures.values);
+    h.u64(t.figures.photons.len() as u64);
     for p in &t.figures.photons {
-        h = fnv(h, &p.to_le_bytes());
+        h.u64(*p);
     }
-    h = fnv(h, &t.photons.to_le_bytes());
-    format!("{h:016x}")
+    h.u64(t.photons);
+    h.u64(t.blocks);
+    format!("{:016x}", h.0)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn digest_sees_one_bit() {
+    fn sample() -> RunTally {
         let mut t = RunTally::new(2, 2, 1, crate::tally::FixedScale::for_run(1.0, 1, 1.0));
-        let a = tally_digest(&t);
+        t.figures.unit = t.scale.power_w;
+        t
+    }
+
+    #[test]
+    fn digest_sees_one_bit_of_any_sum() {
+        let a = tally_digest(&sample());
+        let mut t = sample();
         t.sum[3] = 1;
         assert_ne!(a, tally_digest(&t));
+        let mut t = sample();
+        t.ledger_sum_sq_per_n[12] = 1;
+        assert_ne!(a, tally_digest(&t));
+        let mut t = sample();
+        t.figures.photons[63] = 1;
+        assert_ne!(a, tally_digest(&t));
+    }
+
+    #[test]
+    fn digest_sees_the_units_and_counts() {
+        let a = tally_digest(&sample());
+        let forged: [fn(&mut RunTally); 5] = [
+            |t| t.figures.unit = f64::from_bits(t.figures.unit.to_bits() ^ 1 << 62),
+            |t| t.scale.power_w *= 2.0,
+            |t| t.scale.count_sq *= 2.0,
+            |t| t.blocks += 1,
+            |t| t.photons += 1,
+        ];
+        for f in forged {
+            let mut t = sample();
+            f(&mut t);
+            assert_ne!(a, tally_digest(&t));
+        }
+        // the batch ranges are bookkeeping of the engine's batches, not of the figures
+        let mut t = sample();
+        t.batch_ranges = vec![(0, 4)];
+        assert_eq!(a, tally_digest(&t));
     }
 }
