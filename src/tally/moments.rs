@@ -283,16 +283,22 @@ impl RunTally {
             .collect()
     }
 
-    /// Every total times `f` (errors times `f` too): a partial tally of n of N photons,
-    /// scaled by N / n, estimates the whole run. For reports only; not exact.
+    /// Every total times `f`, as if each block held `f` times its photons: a partial tally
+    /// of n of N photons, scaled by N / n, estimates the whole run, with per-photon figures
+    /// (collisions per photon) unchanged. The photon counts scale with the sums and the sums
+    /// of squares per photon by `f` alone (x_b^2 / n_b), so standard errors scale by `f`,
+    /// those of the extrapolation. For reports only; not exact.
     pub fn scaled(&self, f: f64) -> RunTally {
         let mut t = self.clone();
-        let s = |v: &mut i128, k: f64| *v = (*v as f64 * k) as i128;
-        t.sum.iter_mut().for_each(|v| s(v, f));
-        t.sum_sq_per_n.iter_mut().for_each(|v| s(v, f * f));
-        t.ledger_sum.iter_mut().for_each(|v| s(v, f));
-        t.ledger_sum_sq_per_n.iter_mut().for_each(|v| s(v, f * f));
-        t.figures.values.iter_mut().for_each(|v| s(v, f));
+        let s = |v: &mut i128| *v = (*v as f64 * f) as i128;
+        let n = |v: &mut u64| *v = (*v as f64 * f).round() as u64;
+        t.sum.iter_mut().for_each(s);
+        t.sum_sq_per_n.iter_mut().for_each(s);
+        t.ledger_sum.iter_mut().for_each(s);
+        t.ledger_sum_sq_per_n.iter_mut().for_each(s);
+        t.figures.values.iter_mut().for_each(s);
+        t.figures.photons.iter_mut().for_each(n);
+        n(&mut t.photons);
         t
     }
 
@@ -379,6 +385,49 @@ mod tests {
             expected_se
         );
         assert!(((e.value - n * p) / expected_se).abs() < 4.0);
+    }
+}
+
+#[cfg(test)]
+mod scaled_tests {
+    use super::*;
+
+    /// A tally of `batches` blocks of 100 photons, each scoring Bernoulli(0.3) hits into
+    /// cell 0 and the collision counter.
+    fn bernoulli_tally(batches: u64) -> RunTally {
+        let mut rng = crate::rng::BatchRng::from_seed(5);
+        let mut run = RunTally::new(1, 1, 0, FixedScale::for_run(1.0, 100 * batches, 1.0));
+        let mut b = BatchTally::new(1, 1, 0);
+        for bid in 0..batches {
+            b.reset();
+            b.block_id = bid;
+            b.photons = 100;
+            let hits = (0..100).filter(|_| rng.uniform() < 0.3).count() as f64;
+            b.add(0, &[hits]);
+            b.ledger[LedgerTerm::Collisions] = 40.0 * hits;
+            run.add_block(&b);
+            run.record_batch(bid);
+        }
+        run
+    }
+
+    #[test]
+    fn a_scaled_tally_keeps_per_photon_figures_and_scales_its_errors() {
+        let t = bernoulli_tally(50);
+        let f = 32.0;
+        let s = t.scaled(f);
+        assert_eq!(s.photons, 32 * t.photons);
+        let per_photon = |t: &RunTally| t.ledger_value(LedgerTerm::Collisions) / t.photons as f64;
+        assert!((per_photon(&s) / per_photon(&t) - 1.0).abs() < 1e-12);
+        let (e, es) = (t.cell(0), s.cell(0));
+        assert!((es.value / e.value - f).abs() < 1e-9 * f);
+        // the error of the extrapolation: f times the partial tally's
+        assert!(
+            (es.std_error / e.std_error - f).abs() < 1e-9 * f,
+            "{} vs {}",
+            es.std_error,
+            f * e.std_error
+        );
     }
 }
 
