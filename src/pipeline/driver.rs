@@ -5,7 +5,7 @@
 
 use super::counters::StageCounters;
 use super::in_order::InOrder;
-use super::trace::trace_batch;
+use super::trace::trace_batch_until;
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::{detect::detect, emit::emit};
@@ -20,6 +20,8 @@ struct Work {
     photons: PhotonBatch,
     exits: ExitBatch,
     scratch: Vec<f64>,
+    /// Traced to the end (false: stopped part-way, to be discarded).
+    complete: bool,
 }
 
 /// What a run produced.
@@ -35,7 +37,9 @@ pub struct RunResult {
 }
 
 /// Trace batches `first..last` of the scene's run on `threads` workers. `on_batch` is called
-/// after each batch is tallied (progress); `stop` ends the run early at a batch boundary.
+/// after each batch is tallied (progress); `stop` ends the run early: no new batch starts,
+/// the batches in flight stop within a transport step and are discarded, so the tally holds
+/// whole batches only.
 pub fn run_pipeline(
     scene: &Scene,
     threads: usize,
@@ -71,6 +75,7 @@ pub fn run_pipeline_from(
                 photons: PhotonBatch::new(bins),
                 exits: ExitBatch::default(),
                 scratch: Vec::new(),
+                complete: false,
             })
             .expect("free list open");
     }
@@ -129,7 +134,14 @@ pub fn run_pipeline_from(
                 let Ok(mut w) = work_rx.recv() else { break };
                 let mut c = StageCounters::default();
                 c.worker_wait.record(t, 0);
-                trace_batch(&mut w.photons, scene, &mut w.exits, &mut w.scratch, &mut c);
+                w.complete = trace_batch_until(
+                    &mut w.photons,
+                    scene,
+                    &mut w.exits,
+                    &mut w.scratch,
+                    &mut c,
+                    stop,
+                );
                 if done_tx.send((w, c)).is_err() {
                     break;
                 }
@@ -148,6 +160,13 @@ pub fn run_pipeline_from(
             };
             counters.collector_wait.record(t, 0);
             counters += c;
+            if !w.complete {
+                // stopped part-way: never tallied, so the tally holds whole batches only
+                // (the ones after it wait in `pending` and are dropped with it)
+                interrupted = true;
+                let _ = free_tx.send(w);
+                continue;
+            }
             pending.push(w.exits.batch_id, w);
             while let Some(w) = pending.pop_ready() {
                 let t = Instant::now();

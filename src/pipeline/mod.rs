@@ -16,4 +16,4 @@ pub(crate) use driver::run_pipeline;
 pub(crate) use driver::run_pipeline_from;
 pub use driver::{batch_count, RunResult};
 pub(crate) use scalar::run_scalar_from;
-pub use trace::trace_batch;
+pub use trace::{trace_batch, trace_batch_until};

@@ -17,14 +17,17 @@ use crossbeam_channel::{bounded, unbounded};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
-/// Trace batch `batch_id` photon by photon into `exits` (records ordered by photon).
+/// Trace batch `batch_id` photon by photon into `exits` (records ordered by photon), unless
+/// `stop` is set: it is checked before every photon. Returns whether the batch was traced to
+/// the end; a stopped batch is unfinished and must be discarded (not tallied).
 pub fn trace_batch_scalar(
     scene: &Scene,
     batch_id: u64,
     photon: &mut PhotonBatch,
     exits: &mut ExitBatch,
     scratch: &mut Vec<f64>,
-) {
+    stop: &AtomicBool,
+) -> bool {
     let run = &scene.run;
     let bs = run.batch_size as u64;
     let first = batch_id * bs;
@@ -34,6 +37,9 @@ pub fn trace_batch_scalar(
     exits.batch_id = batch_id;
     scratch.resize(scene.grid.bins, 0.0);
     for g in first..first + count {
+        if stop.load(Ordering::Relaxed) {
+            return false;
+        }
         photon.clear();
         emit(photon, scene, g..g + 1, weight_w, exits);
         loop {
@@ -47,6 +53,7 @@ pub fn trace_batch_scalar(
         }
     }
     exits.order_by_photon();
+    true
 }
 
 /// Run batches `batches` on `threads` scalar loops.
@@ -80,7 +87,8 @@ pub fn run_scalar_from(
     for _ in 0..pool {
         free_tx.send(ExitBatch::default()).expect("free list open");
     }
-    let (done_tx, done_rx) = bounded::<ExitBatch>(pool);
+    // each batch with whether it was traced to the end
+    let (done_tx, done_rx) = bounded::<(ExitBatch, bool)>(pool);
     let mut tally =
         resume.unwrap_or_else(|| RunTally::new(bins, blocks, figures, scene.fixed_scale()));
     let mut counters = StageCounters::default();
@@ -104,9 +112,10 @@ pub fn run_scalar_from(
                         break;
                     }
                     let t0 = Instant::now();
-                    trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch);
+                    let complete =
+                        trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch, stop);
                     c.scalar_trace.record(t0, exits.photons as usize);
-                    if done_tx.send(exits).is_err() {
+                    if done_tx.send((exits, complete)).is_err() {
                         break;
                     }
                 }
@@ -117,10 +126,16 @@ pub fn run_scalar_from(
         let mut pending: InOrder<ExitBatch> = InOrder::new(batches.start);
         let mut block = BatchTally::new(bins, blocks, figures);
         while pending.next() < batches.end {
-            let Ok(exits) = done_rx.recv() else {
+            let Ok((exits, complete)) = done_rx.recv() else {
                 interrupted = true;
                 break;
             };
+            if !complete {
+                // stopped part-way: never tallied (see `run_pipeline`)
+                interrupted = true;
+                let _ = free_tx.send(exits);
+                continue;
+            }
             pending.push(exits.batch_id, exits);
             while let Some(exits) = pending.pop_ready() {
                 let t = Instant::now();

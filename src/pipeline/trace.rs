@@ -6,6 +6,7 @@ use super::counters::StageCounters;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::{interact::interact, refract::refract, transport::transport};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 fn count(batch: &PhotonBatch, fate: Fate) -> usize {
@@ -21,8 +22,26 @@ pub fn trace_batch(
     scratch: &mut Vec<f64>,
     counters: &mut StageCounters,
 ) {
+    let never = AtomicBool::new(false);
+    trace_batch_until(batch, scene, exits, scratch, counters, &never);
+}
+
+/// As `trace_batch`, unless `stop` is set: it is checked before every step, so a stopped
+/// batch ends within one step. Returns whether the batch was traced to the end; a stopped
+/// batch is unfinished and must be discarded (not tallied).
+pub fn trace_batch_until(
+    batch: &mut PhotonBatch,
+    scene: &Scene,
+    exits: &mut ExitBatch,
+    scratch: &mut Vec<f64>,
+    counters: &mut StageCounters,
+    stop: &AtomicBool,
+) -> bool {
     let mut live = batch.len();
     while live > 0 {
+        if stop.load(Ordering::Relaxed) {
+            return false;
+        }
         let t = Instant::now();
         transport(batch, scene, &mut exits.ledgers);
         counters.transport.record(t, live);
@@ -48,4 +67,5 @@ pub fn trace_batch(
     }
     // sorting the records here keeps it off the collecting thread
     exits.order_by_photon();
+    true
 }
