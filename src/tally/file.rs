@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const MAGIC: &[u8; 8] = b"FLUORAYT";
-pub const FORMAT_VERSION: u32 = 1;
+/// Version 2 added the run identity (bounce limit, roulette, block size, config hash) and the
+/// trace parts (threads and wall time of every process); version 1 files are refused.
+pub const FORMAT_VERSION: u32 = 2;
 const PREFIX: usize = 8 + 4 + 8;
 const SUFFIX: usize = 8;
 
@@ -30,18 +32,43 @@ pub struct TallyHeader {
     /// Detector names and layout, and its digest.
     pub detectors: Vec<String>,
     pub layout_digest: String,
+    /// FNV-1a 64 of `config_toml`.
+    pub config_hash: String,
     pub seed: u64,
     /// Photons of the whole run (every shard); packet weights are power / this.
     pub photons_total: u64,
     pub batch_size: u32,
+    /// Photons per statistical block (`tally::moments::block_photons` of the batch size).
+    pub block_photons: u64,
     pub estimator: String,
+    /// Path cut-off and Russian roulette (`run.max_bounces`, `run.roulette_weight`,
+    /// `run.roulette_survival`): they change the physics, so tallies differing in them
+    /// never mix.
+    pub max_bounces: u32,
+    pub roulette_weight: f64,
+    pub roulette_survival: f64,
     pub engine: String,
     pub shard_index: u64,
     pub shard_count: u64,
     /// The batches this shard was assigned (a full run: all of them).
     pub assigned_batches: (u64, u64),
     pub photons_traced: u64,
+    /// Wall time of the tracing, s: of this run or shard (a resumed run: every session's); of
+    /// a merged tally, the longest of its parts (the elapsed time if they ran at once).
     pub wall_s: f64,
+    /// The processes whose tallies make this one: one for a run or shard, one per input of
+    /// a merge.
+    pub parts: Vec<TracePart>,
+}
+
+/// One process's share of a tally: which shard, on how many threads, for how long.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TracePart {
+    pub shard_index: u64,
+    pub shard_count: u64,
+    pub threads: u64,
+    pub wall_s: f64,
+    pub photons: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,27 +78,56 @@ pub struct TallyFile {
 }
 
 impl TallyHeader {
-    /// Why two tallies cannot be added, if they cannot.
+    /// Why this tally cannot be added to `o` (or resumed as the run `o` describes), if it
+    /// cannot: the first setting of the run's identity that differs, as "a different
+    /// {setting} ({this file's}, not {o's})".
     pub fn incompatibility(&self, o: &TallyHeader) -> Option<String> {
-        let checks: [(&str, bool); 8] = [
-            ("scene (its hash)", self.scene_hash == o.scene_hash),
-            (
-                "spectral grid",
-                (self.grid_lo_nm, self.grid_hi_nm, self.grid_bins)
-                    == (o.grid_lo_nm, o.grid_hi_nm, o.grid_bins),
+        let grid = |h: &TallyHeader| {
+            format!(
+                "{}..{} nm in {} bins",
+                h.grid_lo_nm, h.grid_hi_nm, h.grid_bins
+            )
+        };
+        let text = |what: &'static str, a: &dyn ToString, b: &dyn ToString| {
+            (what, a.to_string(), b.to_string(), None)
+        };
+        // floats compare by bit pattern: 0.1 and 0.1000000001 are different runs
+        let float = |what: &'static str, a: f64, b: f64| {
+            (what, a.to_string(), b.to_string(), Some(a.to_bits() == b.to_bits()))
+        };
+        let checks: [(&str, String, String, Option<bool>); 13] = [
+            text("scene (its hash)", &self.scene_hash, &o.scene_hash),
+            text("spectral grid", &grid(self), &grid(o)),
+            text("detector layout", &self.layout_digest, &o.layout_digest),
+            text("config (its hash)", &self.config_hash, &o.config_hash),
+            text("seed", &self.seed, &o.seed),
+            text("total photon count", &self.photons_total, &o.photons_total),
+            text("batch size", &self.batch_size, &o.batch_size),
+            text(
+                "statistical block size",
+                &self.block_photons,
+                &o.block_photons,
             ),
-            ("detector layout", self.layout_digest == o.layout_digest),
-            ("seed", self.seed == o.seed),
-            ("total photon count", self.photons_total == o.photons_total),
-            ("batch size", self.batch_size == o.batch_size),
-            ("estimator", self.estimator == o.estimator),
-            ("engine", self.engine == o.engine),
+            text("estimator", &self.estimator, &o.estimator),
+            text("run.max_bounces", &self.max_bounces, &o.max_bounces),
+            float("run.roulette_weight", self.roulette_weight, o.roulette_weight),
+            float(
+                "run.roulette_survival",
+                self.roulette_survival,
+                o.roulette_survival,
+            ),
+            text("engine", &self.engine, &o.engine),
         ];
         checks
-            .iter()
-            .find(|(_, ok)| !ok)
-            .map(|(what, _)| format!("a different {what}"))
+            .into_iter()
+            .find(|(_, a, b, same)| !same.unwrap_or(a == b))
+            .map(|(what, a, b, _)| format!("a different {what} ({a}, not {b})"))
     }
+}
+
+/// FNV-1a 64 of a config's text, as the header's `config_hash`.
+pub fn config_hash(config_toml: &str) -> String {
+    format!("{:016x}", fnv1a(config_toml.as_bytes()))
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -113,6 +169,13 @@ impl TallyFile {
         }
         if version == 0 {
             return Err("format version 0 is not a valid version".into());
+        }
+        if version < FORMAT_VERSION {
+            return Err(format!(
+                "format version {version} was written by an older fluoray and lacks the run \
+                 identity (bounce limit, roulette, config hash) that resume and merge check; \
+                 re-trace it, or report it with the fluoray that wrote it"
+            ));
         }
         let len = u64::from_le_bytes(b[12..20].try_into().expect("8 bytes"));
         let expect = (PREFIX + SUFFIX) as u64 + len;
@@ -192,8 +255,14 @@ impl TallyFile {
         Self::from_bytes(&bytes).map_err(|e| Error::input(format!("{}: {e}", path.display())))
     }
 
-    /// Whether every assigned batch is present.
+    /// Whether every assigned batch is present (a shard assigned no batches is complete
+    /// when it holds none).
     pub fn complete(&self) -> bool {
-        self.tally.batch_ranges == [self.header.assigned_batches]
+        let (a, b) = self.header.assigned_batches;
+        if a == b {
+            self.tally.batch_ranges.is_empty()
+        } else {
+            self.tally.batch_ranges == [(a, b)]
+        }
     }
 }

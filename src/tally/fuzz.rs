@@ -23,16 +23,28 @@ mod tests {
             grid_bins: 4,
             detectors: vec!["d".into()],
             layout_digest: "l".into(),
+            config_hash: "c".into(),
             seed: 1,
             photons_total: 100,
             batch_size: 100,
+            block_photons: 4,
             estimator: "polychromatic".into(),
+            max_bounces: 1000,
+            roulette_weight: 1e-3,
+            roulette_survival: 0.1,
             engine: "pipeline".into(),
             shard_index: 0,
             shard_count: 1,
             assigned_batches: (0, 1),
             photons_traced: 100,
             wall_s: 1.0,
+            parts: vec![crate::tally::file::TracePart {
+                shard_index: 0,
+                shard_count: 1,
+                threads: 2,
+                wall_s: 1.0,
+                photons: 100,
+            }],
         };
         TallyFile { header, tally: t }.to_bytes().unwrap()
     }

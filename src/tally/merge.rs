@@ -1,5 +1,6 @@
-//! Merging tally files of one run (shards, checkpoints). Every header must agree (scene,
-//! grid, layout, seed, photon count, batch size, estimator, engine); a shard given twice or
+//! Merging tally files of one run (shards, checkpoints). Every header must agree on the
+//! run's identity (`TallyHeader::incompatibility`: scene, config, grid, layout, seed, photon
+//! count, batch and block size, estimator, bounce limit, roulette, engine); a shard given twice or
 //! overlapping batches are refused; missing batches are reported. The sum is exact (fixed
 //! point), so merging in any order gives the same contents as a single run's tally.
 
@@ -53,7 +54,7 @@ pub fn merge(inputs: &[PathBuf]) -> Result<Merged, Error> {
 /// Add `f` (read from `p`) into `m` (first read from `first`).
 fn add(m: &mut TallyFile, f: TallyFile, p: &Path, first: &Path) -> Result<(), Error> {
     let h = &f.header;
-    if let Some(why) = m.header.incompatibility(h) {
+    if let Some(why) = h.incompatibility(&m.header) {
         return Err(Error::input(format!(
             "{}: cannot merge with {}: it is of {why}",
             p.display(),
@@ -67,8 +68,43 @@ fn add(m: &mut TallyFile, f: TallyFile, p: &Path, first: &Path) -> Result<(), Er
         ))
     })?;
     m.header.photons_traced += h.photons_traced;
-    m.header.wall_s += h.wall_s;
+    // the parts may have run at once: the longest is the elapsed time, the parts keep each
+    m.header.wall_s = m.header.wall_s.max(h.wall_s);
+    m.header.parts.extend(f.header.parts.iter().cloned());
     Ok(())
+}
+
+/// Refuse an output that is one of the inputs (the same file by canonical path, or by
+/// device and inode through another hard link): the merge would replace what it reads.
+pub fn check_output(inputs: &[PathBuf], output: &Path) -> Result<(), Error> {
+    let Ok(out) = std::fs::canonicalize(output) else {
+        return Ok(()); // no such file yet: not an input, which must exist
+    };
+    for p in inputs {
+        let same = std::fs::canonicalize(p).is_ok_and(|c| c == out) || same_inode(p, output);
+        if same {
+            return Err(Error::input(format!(
+                "merge: the output {} is the input {}; write the merge to a new file",
+                output.display(),
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn same_inode(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => (x.dev(), x.ino()) == (y.dev(), y.ino()),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_inode(_: &Path, _: &Path) -> bool {
+    false
 }
 
 /// The ranges of `0..total` not covered by sorted, disjoint `ranges`.
