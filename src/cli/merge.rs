@@ -18,6 +18,7 @@ pub struct MergeArgs {
 
 pub fn merge(a: &MergeArgs) -> Result<(), Error> {
     let t0 = Instant::now();
+    crate::tally::merge::check_output(&a.inputs, &a.output)?;
     let merged = crate::tally::merge::merge(&a.inputs)?;
     let m = &merged.file;
     m.write(&a.output)?;

@@ -17,7 +17,7 @@ pub struct ReportArgs {
 
 pub fn report(a: &ReportArgs) -> Result<(), Error> {
     let r = report_tally(&a.tally, a.out.as_deref())?;
-    super::run::print_summary(&r.scene, &r.summary, 0);
+    super::run::print_summary(&r.scene, &r.summary);
     eprintln!(
         "tally digest {}; outputs in {}",
         r.summary.tally_digest,

@@ -80,7 +80,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         progress: true,
     })?;
     let summary = &done.summary;
-    print_summary(&done.scene, summary, threads);
+    print_summary(&done.scene, summary);
     if a.profile {
         eprint!("{}", crate::report::profile::table(summary));
     }
@@ -99,16 +99,15 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// The short account of a run on stderr.
-pub fn print_summary(scene: &Scene, summary: &crate::report::Summary, threads: usize) {
+/// The short account of a run (or of a tally file) on stderr.
+pub fn print_summary(scene: &Scene, summary: &crate::report::Summary) {
     let l = &summary.ledger;
     eprintln!(
-        "{}: {} photons ({:?}) in {:.2} s on {} threads = {:.3e} photons/s",
+        "{}: {} photons ({:?}) in {} = {:.3e} photons/s",
         scene.name,
         summary.photons,
         scene.run.estimator,
-        summary.wall_s,
-        threads,
+        timing(summary),
         summary.photons_per_s
     );
     eprintln!(
@@ -131,9 +130,35 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary, threads: u
         eprintln!("{w}");
     }
     if !summary.complete {
+        let [k, n] = summary.shard;
+        let share = if n > 1 {
+            format!(
+                "of its {} (shard {k} of {n} of a run of {})",
+                summary.photons_assigned, summary.photons_total
+            )
+        } else {
+            format!("of {}", summary.photons_total)
+        };
         eprintln!(
-            "partial: {} of {} photons; figures are scaled to the whole run",
-            summary.photons, scene.run.photons
+            "partial: {} {share} photons; figures are scaled to the whole run",
+            summary.photons
         );
     }
+}
+
+/// "1.20 s on 4 threads", or for a merge "3.10 s (the longest of 4 shards, 2 threads each;
+/// 11.80 s of shard wall time in all)".
+fn timing(s: &crate::report::Summary) -> String {
+    let threads = if s.threads_min == s.threads {
+        format!("{}", s.threads)
+    } else {
+        format!("{} to {}", s.threads_min, s.threads)
+    };
+    if s.shards <= 1 {
+        return format!("{:.2} s on {threads} threads", s.wall_s);
+    }
+    format!(
+        "{:.2} s (the longest of {} shards, {threads} threads each; {:.2} s of shard wall time in all)",
+        s.wall_s, s.shards, s.shard_wall_total_s
+    )
 }

@@ -1,10 +1,11 @@
 //! [`run`]: load, trace (with checkpoints, resume, a shard) and write a run's files.
 
-use super::{header::tally_header, paths, resume::resume_point, shard, signals};
+use super::header::{tally_header, Progress};
+use super::{outdir, paths, resume::resume_point, shard, signals};
 use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
 use crate::pipeline::{batch_count, RunResult};
-use crate::report::Summary;
+use crate::report::{Provenance, Summary};
 use crate::scene::Scene;
 use crate::tally::file::{TallyFile, TallyHeader};
 use crate::tally::RunTally;
@@ -59,29 +60,49 @@ struct Plan {
 }
 
 impl Plan {
-    fn header(&self, engine: Engine, photons: u64, wall_s: f64) -> TallyHeader {
-        tally_header(
-            &self.scene,
-            engine,
-            self.shard,
-            self.assigned,
-            photons,
-            wall_s,
-        )
+    fn header(&self, engine: Engine, progress: Progress) -> TallyHeader {
+        tally_header(&self.scene, engine, self.shard, self.assigned, progress)
+    }
+
+    /// Photons of the assigned batches (this shard's share; a whole run: all).
+    fn photons_assigned(&self) -> u64 {
+        let run = &self.scene.run;
+        let photon = |b: u64| b.saturating_mul(run.batch_size as u64).min(run.photons);
+        photon(self.assigned.1) - photon(self.assigned.0)
+    }
+
+    /// "of 800000" for a whole run, "of its 200000 (shard 0 of 4 of a run of 800000)".
+    fn share_text(&self) -> String {
+        if self.shard.1 == 1 {
+            format!("of {}", self.scene.run.photons)
+        } else {
+            format!(
+                "of its {} (shard {} of {} of a run of {})",
+                self.photons_assigned(),
+                self.shard.0,
+                self.shard.1,
+                self.scene.run.photons
+            )
+        }
     }
 }
 
 /// Trace the scene of `req` into its output directory: the tally (also as checkpoints while
-/// tracing), then the summary and reports. A stopped run (SIGINT, SIGTERM) still writes its
-/// tally and returns `Error::Interrupted` naming it. The resume note and the progress bar go
-/// to stderr.
+/// tracing), then the summary and reports. The directory is claimed first (created, probed
+/// and locked: `outdir::claim`), so a bad `--out` or a second run into the same outputs is
+/// refused before any tracing. A stopped run (SIGINT, SIGTERM, SIGHUP) still writes the
+/// tally of its whole batches and returns `Error::Interrupted` naming it. A failed checkpoint
+/// is reported on stderr and the run goes on; only the final write's failure fails the run.
+/// The resume note and the progress bar go to stderr.
 pub fn run(req: &RunRequest) -> Result<Produced, Error> {
     let plan = plan(req)?;
+    let threads = req.threads.max(1);
     let (resume, first) = match &req.resume {
         None => (None, plan.assigned.0),
         Some(p) => {
             let f = TallyFile::read(p)?;
-            let first = resume_point(&f, &plan.header(req.engine, 0, 0.0), p)?;
+            let expect = plan.header(req.engine, progress(0, 0.0, threads));
+            let first = resume_point(&f, &expect, p)?;
             eprintln!(
                 "resuming {} at batch {first} ({} photons done)",
                 p.display(),
@@ -90,33 +111,50 @@ pub fn run(req: &RunRequest) -> Result<Produced, Error> {
             (Some(f), first)
         }
     };
-    std::fs::create_dir_all(&plan.out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", plan.out.display())))?;
+    let stop = signals::stop_on_signals()?;
+    let guarded = file_name(&plan.summary_path);
+    let _lock = outdir::claim(&plan.out, &guarded)?;
     // no stale summary may survive a failed run
     let _ = std::fs::remove_file(&plan.summary_path);
-    let stop = signals::stop_on_signals()?;
-    let result = trace_checkpointed(req, &plan, resume, first, &stop)?;
+    let result = trace_checkpointed(req, &plan, resume, first, &stop);
     let file = TallyFile {
-        header: plan.header(req.engine, result.tally.photons, result.wall_s),
+        header: plan.header(
+            req.engine,
+            progress(result.tally.photons, result.wall_s, threads),
+        ),
         tally: result.tally.clone(),
     };
     file.write(&plan.tally_path)?;
     if stop.load(Ordering::Relaxed) || !file.complete() {
         return Err(Error::Interrupted(format!(
-            "interrupted: {} of {} photons traced; their tally is in {} (resume with --resume {}, or read it with fluoray report)",
+            "interrupted: {} {} photons traced; their tally is in {} (resume with --resume {}, or read it with fluoray report)",
             result.tally.photons,
-            plan.scene.run.photons,
+            plan.share_text(),
             plan.tally_path.display(),
             plan.tally_path.display()
         )));
     }
-    let summary = write_reports(req, &plan, &result)?;
+    let summary = write_reports(req, &plan, &file, &result)?;
     Ok(Produced {
         scene: plan.scene,
         summary,
         tally_path: plan.tally_path,
         out: plan.out,
     })
+}
+
+fn progress(photons_traced: u64, wall_s: f64, threads: usize) -> Progress {
+    Progress {
+        photons_traced,
+        wall_s,
+        threads,
+    }
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// Check the request, build the scene and place its files.
@@ -150,38 +188,40 @@ fn plan(req: &RunRequest) -> Result<Plan, Error> {
 }
 
 /// Trace batches `first..` of the shard, continuing `resume`, writing a checkpoint tally
-/// every `checkpoint_every_s`; the result's wall time includes the checkpoint's.
+/// every `checkpoint_every_s` (a failed one is reported on stderr and tracing goes on); the
+/// result's wall time includes the checkpoints'.
 fn trace_checkpointed(
     req: &RunRequest,
     plan: &Plan,
     resume: Option<TallyFile>,
     first: u64,
     stop: &AtomicBool,
-) -> Result<RunResult, Error> {
+) -> RunResult {
     let bar = photon_bar(plan.scene.run.photons, req.progress);
     let prior_wall = resume.as_ref().map_or(0.0, |f| f.header.wall_s);
     bar.inc(resume.as_ref().map_or(0, |f| f.tally.photons));
     let started = Instant::now();
     let mut last_checkpoint = Instant::now();
-    let mut checkpoint_error = None;
+    let threads = req.threads.max(1);
     let mut on_batch = |p: u64, t: &RunTally| {
         bar.inc(p);
-        if let Some(every) = req.checkpoint_every_s {
-            if last_checkpoint.elapsed().as_secs_f64() >= every {
-                let f = TallyFile {
-                    header: plan.header(
-                        req.engine,
-                        t.photons,
-                        prior_wall + started.elapsed().as_secs_f64(),
-                    ),
-                    tally: t.clone(),
-                };
-                if let Err(e) = f.write(&plan.tally_path) {
-                    checkpoint_error = Some(e);
-                }
-                last_checkpoint = Instant::now();
-            }
+        let Some(every) = req.checkpoint_every_s else {
+            return;
+        };
+        if last_checkpoint.elapsed().as_secs_f64() < every {
+            return;
         }
+        let wall_s = prior_wall + started.elapsed().as_secs_f64();
+        let f = TallyFile {
+            header: plan.header(req.engine, progress(t.photons, wall_s, threads)),
+            tally: t.clone(),
+        };
+        if let Err(e) = f.write(&plan.tally_path) {
+            bar.suspend(|| {
+                eprintln!("warning: checkpoint failed, tracing goes on: {e}");
+            });
+        }
+        last_checkpoint = Instant::now();
     };
     let result = engine::trace(
         &plan.scene,
@@ -194,22 +234,25 @@ fn trace_checkpointed(
         },
     );
     bar.finish_and_clear();
-    if let Some(e) = checkpoint_error {
-        return Err(e);
-    }
-    Ok(RunResult {
+    RunResult {
         wall_s: prior_wall + result.wall_s,
         ..result
-    })
+    }
 }
 
 /// The summary and reports of a finished run (of a shard: its summary only, marked
 /// incomplete, since a shard alone is not the run).
-fn write_reports(req: &RunRequest, plan: &Plan, result: &RunResult) -> Result<Summary, Error> {
+fn write_reports(
+    req: &RunRequest,
+    plan: &Plan,
+    file: &TallyFile,
+    result: &RunResult,
+) -> Result<Summary, Error> {
+    let provenance = Provenance::of_header(&file.header);
+    let s = crate::report::summarise_with(&plan.scene, result, &req.config, &provenance);
     if plan.shard.1 == 1 {
-        return crate::report::write_outputs(&plan.scene, result, &plan.out, &req.config);
+        return crate::report::write_outputs_of(&plan.scene, result, &plan.out, s);
     }
-    let s = crate::report::summarise(&plan.scene, result, &req.config);
     let json = serde_json::to_vec_pretty(&s).map_err(|e| Error::runtime(e.to_string()))?;
     crate::io::write_atomic(&plan.summary_path, &json)?;
     Ok(s)

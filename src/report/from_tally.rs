@@ -55,7 +55,9 @@ pub fn report_tally(tally: &Path, out: Option<&Path>) -> Result<Reported, Error>
         )));
     }
     let out = out.map_or_else(|| Path::new("out").join(&scene.name), Path::to_path_buf);
+    let _lock = crate::production::claim(&out, "summary.json")?;
     let complete = f.tally.photons == scene.run.photons;
+    let provenance = super::Provenance::of_header(h);
     let engine = if h.engine == "scalar" {
         "scalar"
     } else {
@@ -65,11 +67,12 @@ pub fn report_tally(tally: &Path, out: Option<&Path>) -> Result<Reported, Error>
         tally: f.tally,
         wall_s: h.wall_s,
         counters: StageCounters::default(),
-        threads: 0,
+        threads: provenance.parts.iter().map(|p| p.threads).max().unwrap_or(0) as usize,
         interrupted: !complete,
         engine,
     };
-    let summary = super::write_outputs(&scene, &result, &out, tally)?;
+    let summary = super::summarise_with(&scene, &result, tally, &provenance);
+    let summary = super::write_outputs_of(&scene, &result, &out, summary)?;
     Ok(Reported {
         scene,
         summary,

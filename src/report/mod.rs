@@ -9,7 +9,7 @@ pub mod map_image;
 pub mod profile;
 pub mod summary;
 
-pub use summary::{summarise, Summary};
+pub use summary::{summarise, summarise_with, Provenance, Summary};
 
 use crate::error::Error;
 use crate::pipeline::RunResult;
@@ -24,9 +24,18 @@ pub fn write_outputs(
     out_dir: &Path,
     config_path: &Path,
 ) -> Result<Summary, Error> {
+    write_outputs_of(scene, result, out_dir, summarise(scene, result, config_path))
+}
+
+/// As `write_outputs`, with the summary already made (of a tally file's provenance).
+pub fn write_outputs_of(
+    scene: &Scene,
+    result: &RunResult,
+    out_dir: &Path,
+    summary: Summary,
+) -> Result<Summary, Error> {
     std::fs::create_dir_all(out_dir)
         .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out_dir.display())))?;
-    let summary = summarise(scene, result, config_path);
     csv::write_spectra(scene, &result.tally, &out_dir.join("spectra.csv"))?;
     for d in &scene.layout.detectors {
         match d.spec {

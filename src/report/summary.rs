@@ -4,6 +4,7 @@
 use crate::colour::{deviation_from_white, xyz_to_linear_srgb, Xyz, KM_LM_PER_W};
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
+use crate::tally::file::{TallyHeader, TracePart};
 use crate::tally::moments::LedgerUnit;
 use crate::tally::{LedgerTerm, RunTally, COMPONENTS};
 use serde::Serialize;
@@ -21,10 +22,23 @@ pub struct Summary {
     pub photons: u64,
     /// Photons of the whole run; figures of a partial tally are scaled to it.
     pub photons_total: u64,
+    /// Photons of the batches this tally was assigned: its shard's share (a whole run or a
+    /// merge: `photons_total`).
+    pub photons_assigned: u64,
+    /// `[K, N]`: shard K of N (a whole run or a merge: `[0, 1]`).
+    pub shard: [u64; 2],
     pub seed: u64,
+    /// Processes whose tallies make this one (1 for a run or shard; a merge: its inputs).
+    pub shards: usize,
+    /// Threads of each process (the most, where they differ), and the fewest.
     pub threads: usize,
+    pub threads_min: usize,
     pub batches: u64,
+    /// Wall time of the tracing, s (a merge: its longest part, the elapsed time if the
+    /// parts ran at once).
     pub wall_s: f64,
+    /// The processes' wall times added up, s (equal to `wall_s` for one process).
+    pub shard_wall_total_s: f64,
     pub photons_per_s: f64,
     pub grid: crate::spectrum::SpectralGrid,
     pub ledger: BTreeMap<String, f64>,
@@ -128,7 +142,61 @@ pub fn figure_colour(tally: &RunTally, f: usize) -> Option<FigureColour> {
     })
 }
 
+/// Where a tally came from: which shard, the photons it was assigned, and the processes
+/// that traced it (threads, wall time).
+#[derive(Clone, Debug)]
+pub struct Provenance {
+    pub shard: (u64, u64),
+    pub photons_assigned: u64,
+    pub parts: Vec<TracePart>,
+}
+
+impl Provenance {
+    /// A whole run traced by one process, as `result` says.
+    pub fn whole_run(scene: &Scene, result: &RunResult) -> Self {
+        Provenance {
+            shard: (0, 1),
+            photons_assigned: scene.run.photons,
+            parts: vec![TracePart {
+                shard_index: 0,
+                shard_count: 1,
+                threads: result.threads as u64,
+                wall_s: result.wall_s,
+                photons: result.tally.photons,
+            }],
+        }
+    }
+
+    /// What a tally file's header records.
+    pub fn of_header(h: &TallyHeader) -> Self {
+        let bs = h.batch_size as u64;
+        let photon = |b: u64| (b.saturating_mul(bs)).min(h.photons_total);
+        Provenance {
+            shard: (h.shard_index, h.shard_count),
+            photons_assigned: photon(h.assigned_batches.1) - photon(h.assigned_batches.0),
+            parts: h.parts.clone(),
+        }
+    }
+}
+
+/// The summary of a whole run traced by one process (see `summarise_with`).
 pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summary {
+    summarise_with(
+        scene,
+        result,
+        config_path,
+        &Provenance::whole_run(scene, result),
+    )
+}
+
+/// The summary of `result`, a tally of `provenance`: a partial tally (a shard, a
+/// checkpoint) has its figures scaled to the whole run, its counts and digest as traced.
+pub fn summarise_with(
+    scene: &Scene,
+    result: &RunResult,
+    config_path: &Path,
+    provenance: &Provenance,
+) -> Summary {
     // a partial tally (shard, checkpoint) is scaled to estimate the whole run
     let scaled;
     let t = if result.tally.photons > 0 && result.tally.photons < scene.run.photons {
@@ -139,6 +207,8 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
     } else {
         &result.tally
     };
+    let traced = &result.tally;
+    let threads: Vec<u64> = provenance.parts.iter().map(|p| p.threads).collect();
     let mut ledger = BTreeMap::new();
     let mut ledger_se = BTreeMap::new();
     // the energy balance: the power terms
@@ -220,13 +290,18 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
         config: config_path.display().to_string(),
         description: scene.description.clone(),
         estimator: scene.run.estimator,
-        photons: t.photons,
+        photons: traced.photons,
         seed: scene.run.seed,
-        threads: result.threads,
+        shards: provenance.parts.len(),
+        threads: threads.iter().copied().max().unwrap_or(0) as usize,
+        threads_min: threads.iter().copied().min().unwrap_or(0) as usize,
         batches: t.batch_ranges.iter().map(|r| r.1 - r.0).sum(),
         wall_s: result.wall_s,
-        photons_per_s: t.photons as f64 / result.wall_s.max(1e-9),
+        shard_wall_total_s: provenance.parts.iter().map(|p| p.wall_s).sum(),
+        photons_per_s: traced.photons as f64 / result.wall_s.max(1e-9),
         photons_total: scene.run.photons,
+        photons_assigned: provenance.photons_assigned,
+        shard: [provenance.shard.0, provenance.shard.1],
         grid: scene.grid.clone(),
         ledger,
         ledger_std_error: ledger_se,
@@ -256,9 +331,10 @@ pub fn summarise(scene: &Scene, result: &RunResult, config_path: &Path) -> Summa
             scene.run.batch_size,
             result.wall_s,
         ),
-        tally_digest: crate::tally::tally_digest(t),
+        // of the tally as traced: the digest `merge` and `report` print for the same file
+        tally_digest: crate::tally::tally_digest(traced),
         engine: result.engine.to_string(),
-        complete: !result.interrupted && t.photons == scene.run.photons,
+        complete: !result.interrupted && traced.photons == scene.run.photons,
         warnings: crate::diagnostics::all(scene, t),
     }
 }
