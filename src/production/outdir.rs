@@ -37,7 +37,12 @@ pub fn claim(out: &Path, guarded: &str) -> Result<OutputLock, Error> {
         .truncate(false)
         .write(true)
         .open(&path)
-        .map_err(|e| bad(format!("cannot create the lock file {}: {e}", path.display())))?;
+        .map_err(|e| {
+            bad(format!(
+                "cannot create the lock file {}: {e}",
+                path.display()
+            ))
+        })?;
     match file.try_lock() {
         Ok(()) => Ok(OutputLock { _file: file, path }),
         Err(TryLockError::WouldBlock) => Err(bad(format!(

@@ -67,7 +67,12 @@ pub fn report_tally(tally: &Path, out: Option<&Path>) -> Result<Reported, Error>
         tally: f.tally,
         wall_s: h.wall_s,
         counters: StageCounters::default(),
-        threads: provenance.parts.iter().map(|p| p.threads).max().unwrap_or(0) as usize,
+        threads: provenance
+            .parts
+            .iter()
+            .map(|p| p.threads)
+            .max()
+            .unwrap_or(0) as usize,
         interrupted: !complete,
         engine,
     };

@@ -24,7 +24,12 @@ pub fn write_outputs(
     out_dir: &Path,
     config_path: &Path,
 ) -> Result<Summary, Error> {
-    write_outputs_of(scene, result, out_dir, summarise(scene, result, config_path))
+    write_outputs_of(
+        scene,
+        result,
+        out_dir,
+        summarise(scene, result, config_path),
+    )
 }
 
 /// As `write_outputs`, with the summary already made (of a tally file's provenance).

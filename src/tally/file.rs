@@ -93,13 +93,17 @@ impl TallyHeader {
         };
         // floats compare by bit pattern: 0.1 and 0.1000000001 are different runs
         let float = |what: &'static str, a: f64, b: f64| {
-            (what, a.to_string(), b.to_string(), Some(a.to_bits() == b.to_bits()))
+            (
+                what,
+                a.to_string(),
+                b.to_string(),
+                Some(a.to_bits() == b.to_bits()),
+            )
         };
         let checks: [(&str, String, String, Option<bool>); 13] = [
             text("scene (its hash)", &self.scene_hash, &o.scene_hash),
             text("spectral grid", &grid(self), &grid(o)),
             text("detector layout", &self.layout_digest, &o.layout_digest),
-            text("config (its hash)", &self.config_hash, &o.config_hash),
             text("seed", &self.seed, &o.seed),
             text("total photon count", &self.photons_total, &o.photons_total),
             text("batch size", &self.batch_size, &o.batch_size),
@@ -110,13 +114,19 @@ impl TallyHeader {
             ),
             text("estimator", &self.estimator, &o.estimator),
             text("run.max_bounces", &self.max_bounces, &o.max_bounces),
-            float("run.roulette_weight", self.roulette_weight, o.roulette_weight),
+            float(
+                "run.roulette_weight",
+                self.roulette_weight,
+                o.roulette_weight,
+            ),
             float(
                 "run.roulette_survival",
                 self.roulette_survival,
                 o.roulette_survival,
             ),
             text("engine", &self.engine, &o.engine),
+            // last: any other difference of the config (the named settings above are in it)
+            text("config (its hash)", &self.config_hash, &o.config_hash),
         ];
         checks
             .into_iter()
