@@ -1,6 +1,8 @@
 //! File output that never leaves a partial file: write to a temporary file in the same
 //! directory, then rename over the target.
 
+pub mod outdir;
+
 use crate::error::Error;
 use std::io::Write;
 use std::path::Path;

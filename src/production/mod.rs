@@ -6,7 +6,6 @@
 //! marked incomplete). Every file is written atomically.
 
 pub mod header;
-pub mod outdir;
 pub mod paths;
 pub mod resume;
 pub mod run;
@@ -14,7 +13,6 @@ pub mod shard;
 pub mod signals;
 
 pub use header::{tally_header, Progress};
-pub use outdir::{claim, OutputLock};
 pub use paths::{summary_path, tally_path};
 pub use run::{run, Produced, RunRequest};
 pub use shard::{parse_shard, shard_batches};

@@ -1,9 +1,10 @@
 //! [`run`]: load, trace (with checkpoints, resume, a shard) and write a run's files.
 
 use super::header::{tally_header, Progress};
-use super::{outdir, paths, resume::resume_point, shard, signals};
+use super::{paths, resume::resume_point, shard, signals};
 use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
+use crate::io::outdir;
 use crate::pipeline::{batch_count, RunResult};
 use crate::report::{Provenance, Summary};
 use crate::scene::Scene;

@@ -55,7 +55,7 @@ pub fn report_tally(tally: &Path, out: Option<&Path>) -> Result<Reported, Error>
         )));
     }
     let out = out.map_or_else(|| Path::new("out").join(&scene.name), Path::to_path_buf);
-    let _lock = crate::production::claim(&out, "summary.json")?;
+    let _lock = crate::io::outdir::claim(&out, "summary.json")?;
     let complete = f.tally.photons == scene.run.photons;
     let provenance = super::Provenance::of_header(h);
     let engine = if h.engine == "scalar" {
