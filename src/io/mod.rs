@@ -12,6 +12,8 @@ pub use bounded_read::{
     DATA_LIMIT_BYTES,
 };
 
+pub mod outdir;
+
 use crate::error::Error;
 use std::io::Write;
 use std::path::Path;

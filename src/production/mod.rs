@@ -12,7 +12,7 @@ pub mod run;
 pub mod shard;
 pub mod signals;
 
-pub use header::tally_header;
+pub use header::{tally_header, Progress};
 pub use paths::{summary_path, tally_path};
 pub use run::{run, Produced, RunRequest};
 pub use shard::{parse_shard, shard_batches};
