@@ -1,4 +1,4 @@
-//! Validation (issue 3): canonical scenes with known answers, and the two estimators that
+//! Validation: canonical scenes with known answers, and the two estimators that
 //! must agree. A case is a normal scene file under `configs/validation/` that also states,
 //! in `[expect.NAME]` tables, what its run must measure: the quantity, the reference value
 //! and its source, and the tolerance rule (`|z| <= 4` from the estimator's own standard
@@ -9,6 +9,7 @@
 //! count and estimator as overrides), resolve every expectation against it before tracing,
 //! trace, then judge (`check`, `measure`, `compare`; `table` prints the result).
 
+pub mod blocks;
 pub mod check;
 pub mod compare;
 pub mod measure;
@@ -16,7 +17,7 @@ pub mod table;
 
 pub use check::Check;
 
-use crate::config::{load_config, Estimator};
+use crate::config::{load_config, Estimator, LoadedConfig};
 use crate::engine::{self, Engine, TraceOptions};
 use crate::error::Error;
 use serde::Serialize;
@@ -95,7 +96,7 @@ pub fn run_case(
 ) -> Result<CaseResult, Error> {
     let start = Instant::now();
     let file = path.display().to_string();
-    let loaded = load_config(path, &[])?;
+    let loaded = case_config(path, photons)?;
     let cfg = &loaded.config;
     let v = cfg.validation.clone();
     let compare = v.as_ref().is_some_and(|v| v.compare_estimators);
@@ -108,10 +109,7 @@ pub fn run_case(
         Some(e) if !e.is_empty() => e,
         _ => vec![cfg.run.estimator],
     };
-    let mut base: Vec<String> = Vec::new();
-    if let Some(n) = photons {
-        base.push(format!("run.photons={n}"));
-    }
+    let base = photons_override(photons);
     let scene_for = |e: Estimator| -> Result<crate::scene::Scene, Error> {
         let mut ov = base.clone();
         ov.push(format!("run.estimator=\"{}\"", label_long(e)));
@@ -193,6 +191,22 @@ pub fn run_case(
     })
 }
 
+fn photons_override(photons: Option<u64>) -> Vec<String> {
+    photons.map(|n| format!("run.photons={n}")).into_iter().collect()
+}
+
+/// A case's config at `photons` (or its own `run.photons`), refused if its run would have
+/// too few statistical blocks for a standard error.
+pub fn case_config(path: &Path, photons: Option<u64>) -> Result<LoadedConfig, Error> {
+    let loaded = load_config(path, &photons_override(photons))?;
+    blocks::check(
+        &path.display().to_string(),
+        &loaded.config.run,
+        photons.is_some(),
+    )?;
+    Ok(loaded)
+}
+
 fn label_long(e: Estimator) -> &'static str {
     match e {
         Estimator::Polychromatic => "polychromatic",
@@ -209,7 +223,12 @@ pub fn run_suite(
     engine: Engine,
 ) -> Result<SuiteResult, Error> {
     let start = Instant::now();
-    let cases = select_cases(dir, names)?
+    let paths = select_cases(dir, names)?;
+    // every case is refused or accepted before any is traced
+    for p in &paths {
+        case_config(p, photons)?;
+    }
+    let cases = paths
         .iter()
         .map(|p| run_case(p, photons, threads, engine))
         .collect::<Result<Vec<_>, _>>()?;
