@@ -64,6 +64,16 @@ pub struct BenchReport {
 
 /// Measure the cells `req` describes.
 pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
+    if req.repeat == 0 {
+        return Err(Error::input(
+            "--repeat 0: measure each cell at least once (the best of --repeat is kept)",
+        ));
+    }
+    if req.photons == 0 {
+        return Err(Error::input(
+            "--photons 0: a rate needs at least one photon per measurement",
+        ));
+    }
     let n = req.threads.max(1);
     let mut ov = req.overrides.clone();
     ov.push(format!("run.photons={}", req.photons));
@@ -74,7 +84,7 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
         (Engine::Pipeline, n),
         (Engine::Scalar, n),
     ];
-    let repeat = req.repeat.max(1);
+    let repeat = req.repeat;
     let mut best: Vec<Option<BenchCell>> = vec![None; plan.len()];
     for _ in 0..repeat {
         for (i, &(engine, threads)) in plan.iter().enumerate() {

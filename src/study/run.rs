@@ -81,12 +81,13 @@ pub fn run(req: &StudyRequest, log: &mut dyn FnMut(&str)) -> Result<StudyReport,
             .join("study")
             .join(format!("{}{suffix}", base.name))
     });
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
-    // every method must build before anything is traced
+    // every method and the reference must build before anything is traced or written
     for m in &plan.methods {
         base.scene(m, plan.ladder[0], 1)?;
     }
+    base.scene(&plan.reference, plan.reference_photons, plan.reference_seed)?;
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
     log(&format!(
         "study of {}: {} methods x {} rungs ({}..{} photons), reference {} at {} photons",
         base.name,
@@ -166,6 +167,11 @@ fn plan_of(
     if base_n == 0 || rungs == 0 {
         return Err(Error::input(
             "--base-photons and --rungs: need at least one photon and one rung",
+        ));
+    }
+    if req.reference_photons == Some(0) {
+        return Err(Error::input(
+            "--reference-photons 0: the reference needs at least one photon",
         ));
     }
     let mut methods = Vec::new();
