@@ -1,6 +1,7 @@
 //! `fluoray bench`: flags -> `engine::bench::bench` (photons per second of both engines on 1
 //! thread and on all threads, side by side, best of `--repeat`) -> its table or JSON.
 
+use super::flags::config_or_bundled;
 use crate::engine::bench::{bench as measure, BenchRequest};
 use crate::engine::default_threads;
 use crate::error::Error;
@@ -9,9 +10,9 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// Scene file (default: the bundled LED).
-    #[arg(default_value = "configs/led_white.toml")]
-    pub config: PathBuf,
+    /// Scene file (default: the bundled LED, configs/led_white.toml of the
+    /// source tree this binary was built from, else of the current directory).
+    pub config: Option<PathBuf>,
     /// Photon packets per measurement.
     #[arg(long, default_value_t = 200_000)]
     pub photons: u64,
@@ -31,7 +32,7 @@ pub struct BenchArgs {
 
 pub fn bench(a: &BenchArgs) -> Result<(), Error> {
     let report = measure(&BenchRequest {
-        config: a.config.clone(),
+        config: config_or_bundled(a.config.as_deref())?,
         overrides: a.set.clone(),
         photons: a.photons,
         threads: a.threads.unwrap_or_else(default_threads),

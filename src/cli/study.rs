@@ -3,7 +3,7 @@
 //! of photon counts against a cached high-count reference and writes `study.csv`,
 //! `study.json`, `fom.md` and `speed_accuracy.png` / `.svg` (see `crate::study`).
 
-use super::flags::threads_of;
+use super::flags::{config_or_bundled, threads_of};
 use crate::error::Error;
 use crate::study::StudyRequest;
 use clap::Args;
@@ -11,9 +11,9 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
 pub struct StudyArgs {
-    /// Scene file (default: the bundled LED, volume fraction 0.12).
-    #[arg(default_value = "configs/led_white.toml")]
-    pub config: PathBuf,
+    /// Scene file (default: the bundled LED, volume fraction 0.12, configs/led_white.toml of the
+    /// source tree this binary was built from, else of the current directory).
+    pub config: Option<PathBuf>,
     /// A small grid for a first look (a few minutes on 2 cores).
     #[arg(long)]
     pub quick: bool,
@@ -43,7 +43,7 @@ pub struct StudyArgs {
 pub fn study(a: &StudyArgs) -> Result<(), Error> {
     let req = StudyRequest {
         threads: threads_of(a.threads)?,
-        config: a.config.clone(),
+        config: config_or_bundled(a.config.as_deref())?,
         overrides: a.set.clone(),
         quick: a.quick,
         out: a.out.clone(),
