@@ -34,7 +34,12 @@ fn validate_refuses_too_few_blocks_for_a_standard_error() {
     for photons in ["1000", "200"] {
         let (code, out, err) = fluoray(&["validate", "--photons", photons, "--threads", "1"]);
         assert_eq!(code, 2, "--photons {photons}: stdout {out} stderr {err}");
-        for n in [&format!("--photons {photons}") as &str, "8192", "32", ".toml"] {
+        for n in [
+            &format!("--photons {photons}") as &str,
+            "8192",
+            "32",
+            ".toml",
+        ] {
             assert!(err.contains(n), "'{n}' not in: {err}");
         }
         assert!(out.is_empty(), "nothing traced, nothing printed: {out}");

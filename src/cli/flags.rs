@@ -69,7 +69,10 @@ mod tests {
         let tree = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
         let found = bundled_under(&[empty.path().to_path_buf(), tree.clone()], BUNDLED_LED);
         assert_eq!(found, Some(tree.join(BUNDLED_LED)));
-        assert_eq!(bundled_under(&[empty.path().to_path_buf()], BUNDLED_LED), None);
+        assert_eq!(
+            bundled_under(&[empty.path().to_path_buf()], BUNDLED_LED),
+            None
+        );
         let given = Path::new("elsewhere.toml");
         assert_eq!(config_or_bundled(Some(given)).unwrap(), given);
     }

@@ -192,7 +192,10 @@ pub fn run_case(
 }
 
 fn photons_override(photons: Option<u64>) -> Vec<String> {
-    photons.map(|n| format!("run.photons={n}")).into_iter().collect()
+    photons
+        .map(|n| format!("run.photons={n}"))
+        .into_iter()
+        .collect()
 }
 
 /// A case's config at `photons` (or its own `run.photons`), refused if its run would have
