@@ -202,7 +202,8 @@ fn mutated(text: &str, pick: usize, m: Mutation) -> Option<(String, String)> {
         Mutation::RemoveTable => {
             let r = tables.get(pick % tables.len().max(1))?.clone();
             label = format!("remove [{}]", dotted(&r));
-            touched_run = r == [Step::Key("run".into())];
+            // a removed [run] comes back below with the test's photon count alone
+            touched_run = false;
             remove(&mut tree, &r);
         }
         _ => {
@@ -400,6 +401,7 @@ fn survey_every_mutation() {
                     break;
                 }
                 first.get_or_insert(label.clone());
+                eprintln!("{stem}: {m:?} {label}");
                 if let Err(e) = judge(&path, &t) {
                     faults += 1;
                     println!("FAULT {}: {m:?} {label}: {e}", path.display());
