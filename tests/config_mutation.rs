@@ -22,13 +22,9 @@ use std::path::{Path, PathBuf};
 use toml::Value;
 
 /// Fields whose huge values (1e300) the scene build accepts though the run cannot report
-/// them: regression notes, to be removed from this list when the build refuses them.
-/// - `power_w`, `luminous_flux_lm` (a source): the tallies square each block's power, which
-///   overflows to inf (standard errors inf, photon rates NaN). Found as
-///   configs/validation/beer_lambert.toml with `source.beam.power_w = 1e300`.
-/// - `hi_nm` (grid): a grid up to 1e300 nm builds; photon rates are NaN and nothing is
-///   visible. Found as configs/validation/critical_angle_point.toml with `grid.hi_nm = 1e300`.
-const HUGE_REPORTED: [&str; 3] = ["power_w", "luminous_flux_lm", "hi_nm"];
+/// them, left out of the property test until the build refuses them. Empty: source power,
+/// luminous flux and the grid's end are bounded now (`regression_huge_source_power_and_grid_end`).
+const HUGE_REPORTED: [&str; 0] = [];
 
 const PHOTONS: i64 = 256;
 const BATCH: i64 = 64;
@@ -413,9 +409,8 @@ fn survey_every_mutation() {
 }
 
 /// The inputs of `HUGE_REPORTED`, each refused or run cleanly once the scene build bounds
-/// them (ignored until then: they fail today, and the property test leaves them out).
+/// them.
 #[test]
-#[ignore]
 fn regression_huge_source_power_and_grid_end() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/validation");
     let cases = [

@@ -199,7 +199,7 @@ fn a_tally_length_near_2_pow_64_reads_as_truncated() {
     let path = dir.path().join("huge.tally");
     let mut b = Vec::new();
     b.extend_from_slice(b"FLUORAYT");
-    b.extend_from_slice(&1u32.to_le_bytes());
+    b.extend_from_slice(&fluoray::tally::file::FORMAT_VERSION.to_le_bytes());
     b.extend_from_slice(&u64::MAX.to_le_bytes());
     b.resize(3011421, 0);
     std::fs::write(&path, &b).unwrap();

@@ -342,3 +342,29 @@ fn csv_outputs_hold_no_nan() {
     // the housing hides the lower hemisphere: some bins hold no light at 2000 photons
     assert!(empty_bins > 0, "{text}");
 }
+
+/// The data reader is strict: a spectrum row with extra columns, a wavelength of zero or
+/// below, and a spectrum that is zero everywhere are each refused with the file and the
+/// reason (not silently read, nor reported as "a constant spectrum has no range").
+#[test]
+fn lenient_spectrum_files_are_refused_with_their_reason() {
+    let cases: [(&str, &str); 4] = [
+        ("nm,value\n400,0,9\n500,1,9\n", "two columns"),
+        ("nm,value\n-10,0\n500,1\n", "must be positive"),
+        ("nm,value\n0,0\n500,1\n", "must be positive"),
+        ("nm,value\n400,0\n500,0\n600,0\n", "zero everywhere"),
+    ];
+    for (csv, needle) in cases {
+        let dir = led_copy("");
+        std::fs::write(dir.path().join("data/blue_die_455nm.csv"), csv).unwrap();
+        let out = dir.path().join("out");
+        let (code, err) = run(&dir.path().join("led.toml"), &out, &[]);
+        assert_eq!(code, 2, "{csv:?}: {err}");
+        assert!(
+            err.contains("blue_die_455nm.csv") || err.contains("source.die"),
+            "{err}"
+        );
+        assert!(err.contains(needle), "'{needle}' not in: {err}");
+        assert!(!out.exists(), "{csv:?}: the output directory was created");
+    }
+}

@@ -118,6 +118,15 @@ impl SpectralFn {
         }
     }
 
+    /// True when the function is zero at every wavelength (a source that emits nothing).
+    pub fn is_zero(&self) -> bool {
+        match self {
+            SpectralFn::Constant(c) => *c == 0.0,
+            SpectralFn::Table(t) => t.value.iter().all(|v| *v == 0.0),
+            SpectralFn::Gaussian(g) => g.peak == 0.0,
+        }
+    }
+
     /// Where the function exceeds 1e-4 of its peak (used to derive the grid).
     pub fn significant_range(&self) -> Option<(f64, f64)> {
         match self {

@@ -3,6 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The longest wavelength a grid may reach, nm.
+pub const MAX_NM: f64 = 1e5;
+
 /// Uniform bins spanning `[lo_nm, hi_nm]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpectralGrid {
@@ -13,6 +16,12 @@ pub struct SpectralGrid {
 
 impl SpectralGrid {
     pub fn new(lo_nm: f64, hi_nm: f64, bins: usize) -> Result<Self, String> {
+        // 1e5 nm (100 um) is far into the infrared, past anything an optical scene needs
+        if hi_nm > MAX_NM {
+            return Err(format!(
+                "spectral grid: hi_nm = {hi_nm:e} is above the largest wavelength, {MAX_NM:e} nm"
+            ));
+        }
         if !(lo_nm.is_finite() && hi_nm.is_finite() && lo_nm > 0.0 && hi_nm > lo_nm) {
             return Err(format!(
                 "spectral grid needs 0 < lo_nm < hi_nm, got lo_nm = {lo_nm}, hi_nm = {hi_nm}"

@@ -19,6 +19,11 @@ impl Tabulated {
                 nm.len()
             ));
         }
+        if let Some(w) = nm.iter().find(|w| !(**w > 0.0 && w.is_finite())) {
+            return Err(format!(
+                "wavelengths must be positive and finite, got {w} nm"
+            ));
+        }
         for w in nm.windows(2) {
             if !(w[1] > w[0]) {
                 return Err(format!(
@@ -47,6 +52,14 @@ impl Tabulated {
         let mut nm = Vec::new();
         let mut value = Vec::new();
         for (i, row) in csv.rows.iter().enumerate() {
+            if row.fields.len() != 2 && !(i == 0 && csv.number(row, 0).is_err()) {
+                return Err(format!(
+                    "{}: expected two columns 'nm,value', got {} in '{}'",
+                    csv.at(row),
+                    row.fields.len(),
+                    row.text()
+                ));
+            }
             match (csv.number(row, 0), csv.number(row, 1)) {
                 (Ok(a), Ok(b)) => {
                     nm.push(a);
@@ -124,6 +137,18 @@ impl Tabulated {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extra_columns_and_non_positive_wavelengths_are_refused() {
+        let e = Tabulated::parse_csv("nm,value\n400,0,7\n500,2,7\n", "x.csv").unwrap_err();
+        assert!(e.contains("line 2") && e.contains("two columns"), "{e}");
+        for bad in ["-10,1\n500,2\n", "0,1\n500,2\n"] {
+            let e = Tabulated::parse_csv(bad, "x.csv").unwrap_err();
+            assert!(e.contains("x.csv") && e.contains("must be positive"), "{e}");
+        }
+        // a header with more labels than columns is still a header
+        assert!(Tabulated::parse_csv("nm,value,comment\n400,0\n500,2\n", "x.csv").is_ok());
+    }
 
     #[test]
     fn parses_header_comments_and_rows() {

@@ -23,6 +23,12 @@ pub fn source_range_nm(
 ) -> Result<Option<(f64, f64)>, FieldError> {
     let mut range: Option<(f64, f64)> = None;
     for (name, f) in source_fns {
+        if f.is_zero() {
+            return fail(
+                format!("source.{name}.spectrum"),
+                "is zero everywhere: a source must emit somewhere",
+            );
+        }
         if f.significant_range().is_none()
             && c.grid
                 .as_ref()

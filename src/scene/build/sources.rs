@@ -122,6 +122,21 @@ fn spectrum_on_grid(p: &str, f: &SpectralFn, grid: &SpectralGrid) -> Result<Vec<
     Ok(power_bins.iter().map(|x| x / total).collect())
 }
 
+/// Bounds far above any luminaire; the tallies square block powers, which would overflow
+/// f64 (about 1e308) for powers near 1e150 W.
+const MAX_SOURCE_POWER_W: f64 = 1e9;
+const MAX_SOURCE_FLUX_LM: f64 = 1e12;
+
+fn at_most(field: &str, v: f64, max: f64, unit: &str) -> Result<(), FieldError> {
+    if v > max {
+        return fail(
+            field,
+            format!("= {v:e}: at most {max:e} {unit} (the tallies' squared sums would overflow)"),
+        );
+    }
+    Ok(())
+}
+
 fn power_w(
     p: &str,
     s: &SourceConfig,
@@ -129,9 +144,18 @@ fn power_w(
     cmf: &BinnedCmf,
 ) -> Result<f64, FieldError> {
     match (s.power_w, s.luminous_flux_lm) {
-        (Some(w), None) => positive(&format!("{p}.power_w"), w),
+        (Some(w), None) => {
+            at_most(&format!("{p}.power_w"), w, MAX_SOURCE_POWER_W, "W")?;
+            positive(&format!("{p}.power_w"), w)
+        }
         (None, Some(lm)) => {
             positive(&format!("{p}.luminous_flux_lm"), lm)?;
+            at_most(
+                &format!("{p}.luminous_flux_lm"),
+                lm,
+                MAX_SOURCE_FLUX_LM,
+                "lm",
+            )?;
             let lm_per_w = cmf.luminous_flux_lm(spectrum);
             if !(lm_per_w > 0.0) {
                 return fail(
