@@ -1,5 +1,5 @@
 //! FNV-1a 64 (G. Fowler, L. C. Noll, K.-P. Vo; parameters from the authors' reference,
-//! http://www.isthe.com/chongo/tech/comp/fnv/): the one hash behind tally digests, scene
+//! <http://www.isthe.com/chongo/tech/comp/fnv/>): the one hash behind tally digests, scene
 //! hashes and tally-file checksums. Not cryptographic: it catches accidents (a flipped bit,
 //! a tally of another scene), not tampering.
 

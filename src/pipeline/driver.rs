@@ -1,4 +1,4 @@
-//! emission --chan<Work>--> transport workers x N --chan<Work>--> detection (this thread),
+//! emission `--chan<Work>-->` transport workers x N `--chan<Work>-->` detection (this thread),
 //! with empty buffers returning to emission through a free list. Photon i always uses stream
 //! f(seed, i) and batches are added to the run tally in batch order, block by block, so
 //! results are identical for any thread count, batch size (a multiple of 256) or engine. Memory is bounded by the pool of buffers, not by the photon count.

@@ -38,7 +38,7 @@ pub struct BatchTally {
     pub photons: u64,
     /// The block's index in the run (its first photon / `block_photons`).
     pub block_id: u64,
-    /// [figure][component] sums of this block.
+    /// `[figure][component]` sums of this block.
     pub figure_values: Vec<f64>,
 }
 
