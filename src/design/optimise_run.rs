@@ -2,7 +2,7 @@
 //! optimum.json into the output directory.
 
 use super::optimise::{optimise, OptimiseSettings, Optimum};
-use super::sweep::progress_bar;
+use super::sweep::{prepare_one, progress_bar};
 use super::{Target, VaryRange};
 use crate::engine::{Engine, Workers};
 use crate::error::Error;
@@ -79,6 +79,20 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
         tolerance,
         max_refine: 4,
     };
+    let name = req
+        .config
+        .file_stem()
+        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let out = req
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{name}_optimise")));
+    // both ends must build (the search checks them too) before the directory is claimed
+    for v in [vary.from, vary.to] {
+        prepare_one(&req.config, base, &vary.key, v).map_err(|e| vary_error(&req.vary, e))?;
+    }
+    // claimed (created, probed, locked) after validation and before any photon is traced
+    let _lock = crate::io::outdir::claim(&out, "optimum.json")?;
     // The bar counts the photons of the scan, the golden steps and the refinement: an
     // estimate (about 30 base runs per seed), so the ETA is approximate.
     let bar = progress_bar(req.photons * 30 * req.seeds as u64, req.progress);
@@ -94,23 +108,18 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
         },
         &bar,
     )
-    .map_err(|e| match e {
-        Error::Input(m) => Error::input(format!("--vary {}: {m}", req.vary)),
-        other => other,
-    })?;
+    .map_err(|e| vary_error(&req.vary, e))?;
     bar.finish_and_clear();
-    let name = req
-        .config
-        .file_stem()
-        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
-    let out = req
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(format!("{name}_optimise")));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
     let text = serde_json::to_vec_pretty(&opt).map_err(|e| Error::runtime(e.to_string()))?;
     let path = out.join("optimum.json");
     crate::io::write_atomic(&path, &text)?;
     Ok(OptimiseOutcome { optimum: opt, path })
+}
+
+/// A bad input found while building the scene at a value of `--vary` names the flag.
+fn vary_error(vary: &str, e: Error) -> Error {
+    match e {
+        Error::Input(m) => Error::input(format!("--vary {vary}: {m}")),
+        other => other,
+    }
 }

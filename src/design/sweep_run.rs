@@ -52,8 +52,8 @@ pub fn sweep(req: &SweepRequest) -> Result<SweepOutcome, Error> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(format!("{name}_sweep")));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
+    // claimed (created, probed, locked) after validation and before any photon is traced
+    let _lock = crate::io::outdir::claim(&out, "sweep.json")?;
     let total: u64 = prepared.iter().map(|p| p.scene.run.photons).sum();
     let bar = progress_bar(total, req.progress);
     let results = run_sweep(&prepared, req.engine, req.threads, &bar);

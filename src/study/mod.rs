@@ -102,9 +102,12 @@ impl Base {
     }
 }
 
-/// The ladder: `rungs` counts doubling from `base`.
-pub fn ladder(base: u64, rungs: usize) -> Vec<u64> {
-    (0..rungs).map(|r| base << r).collect()
+/// The ladder: `rungs` counts doubling from `base`; `None` where a rung's count does not fit
+/// a u64 (a plain `base << r` would wrap or lose its high bits silently).
+pub fn ladder(base: u64, rungs: usize) -> Option<Vec<u64>> {
+    (0..rungs)
+        .map(|r| base.checked_mul(1u64.checked_shl(u32::try_from(r).ok()?)?))
+        .collect()
 }
 
 /// One traced cell.
@@ -283,6 +286,10 @@ mod tests {
         let b = Bias::of(v(1.1, 0.03), v(1.0, 0.04));
         assert!((b.std_error - 0.05).abs() < 1e-12 && (b.z - 2.0).abs() < 1e-9);
         assert!(!b.significant());
-        assert_eq!(ladder(1000, 3), vec![1000, 2000, 4000]);
+        assert_eq!(ladder(1000, 3), Some(vec![1000, 2000, 4000]));
+        assert_eq!(ladder(1, 64).unwrap()[63], 1 << 63);
+        assert_eq!(ladder(1, 65), None);
+        assert_eq!(ladder(3, 64), None);
+        assert_eq!(ladder(32_000, 64), None);
     }
 }

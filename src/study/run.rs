@@ -86,8 +86,8 @@ pub fn run(req: &StudyRequest, log: &mut dyn FnMut(&str)) -> Result<StudyReport,
         base.scene(m, plan.ladder[0], 1)?;
     }
     base.scene(&plan.reference, plan.reference_photons, plan.reference_seed)?;
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Error::runtime(format!("{}: cannot create: {e}", out.display())))?;
+    // claimed (created, probed, locked) after validation and before the reference is traced
+    let _lock = crate::io::outdir::claim(&out, "study.json")?;
     log(&format!(
         "study of {}: {} methods x {} rungs ({}..{} photons), reference {} at {} photons",
         base.name,
@@ -169,6 +169,13 @@ fn plan_of(
             "--base-photons and --rungs: need at least one photon and one rung",
         ));
     }
+    let ladder = super::ladder(base_n, rungs).ok_or_else(|| {
+        Error::input(format!(
+            "--rungs {rungs}: {base_n} photons doubled {} times overflows a 64-bit photon \
+             count; use fewer rungs or fewer --base-photons",
+            rungs - 1
+        ))
+    })?;
     if req.reference_photons == Some(0) {
         return Err(Error::input(
             "--reference-photons 0: the reference needs at least one photon",
@@ -189,7 +196,7 @@ fn plan_of(
     let finest = *bins.iter().max().expect("non-empty");
     let plan = Plan {
         methods,
-        ladder: super::ladder(base_n, rungs),
+        ladder,
         reference: Method {
             estimator: Estimator::Polychromatic,
             phase: phases[0],
