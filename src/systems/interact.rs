@@ -6,7 +6,7 @@
 //! sample the mixture over the scattered spectrum and reweight its bins
 //! (medium/phase_model.rs).
 
-use super::roulette::roulette;
+use super::roulette::after_event;
 use crate::config::Estimator;
 use crate::fluorescence::YieldMatrix;
 use crate::geometry::sampling::sample_isotropic;
@@ -75,15 +75,7 @@ pub fn collide(
         Outcome::Fluoresced => sample_isotropic(&mut batch.rng[i]),
     };
     batch.scatters[i] += 1;
-    batch.events[i] += 1;
-    batch.fate[i] = roulette(
-        &mut batch.weight[i],
-        batch.initial_weight[i],
-        batch.events[i],
-        &scene.run,
-        &mut batch.rng[i],
-        ledger,
-    );
+    after_event(batch, i, &scene.run, ledger);
 }
 
 /// Monochromatic estimator: scatter with the bin's scattering albedo, fluoresce with its

@@ -3,7 +3,7 @@
 //! critical angle, into the world or into a body in optical contact; at an opaque surface, reflection (diffuse or specular) of the reflected
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
-use super::roulette::roulette;
+use super::roulette::after_event;
 use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
 use crate::geometry::Face;
@@ -47,13 +47,10 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
     if !survived {
         return;
     }
-    batch.events[i] += 1;
-    batch.fate[i] = roulette(
-        &mut batch.weight[i],
-        batch.initial_weight[i],
-        batch.events[i],
+    after_event(
+        batch,
+        i,
         &scene.run,
-        &mut batch.rng[i],
         &mut exits.ledgers[batch.photon[i] as usize],
     );
 }

@@ -2,7 +2,7 @@
 //! unbiased (survivors carry weight / p); the bounce limit is a bias, counted as `lost_w`.
 
 use crate::photon::exits::BatchLedger;
-use crate::photon::Fate;
+use crate::photon::{Fate, PhotonBatch};
 use crate::rng::BatchRng;
 use crate::scene::RunSettings;
 use crate::tally::LedgerTerm;
@@ -37,6 +37,20 @@ pub fn roulette(
         }
     }
     Fate::Propagating
+}
+
+/// Photon `i` of `batch` has had one more event (collision or boundary): count it, then
+/// apply the bounce limit and the roulette to its weight and set its fate.
+pub fn after_event(batch: &mut PhotonBatch, i: usize, run: &RunSettings, ledger: &mut BatchLedger) {
+    batch.events[i] += 1;
+    batch.fate[i] = roulette(
+        &mut batch.weight[i],
+        batch.initial_weight[i],
+        batch.events[i],
+        run,
+        &mut batch.rng[i],
+        ledger,
+    );
 }
 
 #[cfg(test)]
