@@ -43,6 +43,18 @@ pub fn positive(field: &str, v: f64) -> Result<f64, FieldError> {
     }
 }
 
+/// Refuse `v` above `max` (in `unit`): the bound where the tallies' squared sums
+/// would overflow, far above any physical scene.
+pub fn at_most(field: &str, v: f64, max: f64, unit: &str) -> Result<(), FieldError> {
+    if v > max {
+        return fail(
+            field,
+            format!("= {v:e}: at most {max:e} {unit} (the tallies' squared sums would overflow)"),
+        );
+    }
+    Ok(())
+}
+
 /// A position or direction whose components are all finite.
 pub fn finite3(field: &str, v: [f64; 3]) -> Result<DVec3, FieldError> {
     if v.iter().all(|x| x.is_finite()) {

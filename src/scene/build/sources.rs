@@ -6,7 +6,7 @@ use crate::colour::BinnedCmf;
 use crate::config::{Config, SourceConfig, SourceKind};
 use crate::scene::entities::{Name, Order};
 use crate::scene::facts::SourceFacts;
-use crate::scene::field::{fail, finite3, positive, positive2, required, FieldError};
+use crate::scene::field::{at_most, fail, finite3, positive, positive2, required, FieldError};
 use crate::scene::spectra::{resolve, SpectralFn};
 use crate::scene::{Source, SourceShape};
 use crate::spectrum::SpectralGrid;
@@ -126,16 +126,6 @@ fn spectrum_on_grid(p: &str, f: &SpectralFn, grid: &SpectralGrid) -> Result<Vec<
 /// f64 (about 1e308) for powers near 1e150 W.
 const MAX_SOURCE_POWER_W: f64 = 1e9;
 const MAX_SOURCE_FLUX_LM: f64 = 1e12;
-
-fn at_most(field: &str, v: f64, max: f64, unit: &str) -> Result<(), FieldError> {
-    if v > max {
-        return fail(
-            field,
-            format!("= {v:e}: at most {max:e} {unit} (the tallies' squared sums would overflow)"),
-        );
-    }
-    Ok(())
-}
 
 fn power_w(
     p: &str,
