@@ -8,6 +8,7 @@ pub mod flags;
 pub mod merge;
 pub mod mie;
 pub mod optimise;
+pub mod plan;
 pub mod report;
 pub mod run;
 pub mod study;
@@ -48,6 +49,8 @@ pub enum Command {
     /// Mie optics of one sphere: x, m, Q_ext, Q_sca, Q_abs, Q_back, g (and the phase
     /// function with --angles).
     Mie(mie::MieArgs),
+    /// Size a run to target precision: a pilot, then the photons and shards to submit.
+    Plan(plan::PlanArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -70,6 +73,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Optimise(a) => optimise::optimise(&a),
         Command::Mie(a) => mie::run(&a),
+        Command::Plan(a) => plan::plan(&a),
     };
     match res {
         Ok(()) => 0,

@@ -47,20 +47,23 @@ pub struct OptimiseArgs {
 
 pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
     let threads = threads_of(a.threads)?;
-    let done = crate::design::optimise_to_dir(&OptimiseRequest {
-        config: a.config.clone(),
-        overrides: base_overrides(&a.set, None, None),
-        vary: a.vary.clone(),
-        target: a.target.clone(),
-        photons: a.photons,
-        seeds: a.seeds,
-        seed: a.seed,
-        tolerance: a.tolerance,
-        engine: a.engine.into(),
-        threads,
-        out: a.out.clone(),
-        progress: true,
-    })?;
+    let done = crate::design::optimise_to_dir(
+        &OptimiseRequest {
+            config: a.config.clone(),
+            overrides: base_overrides(&a.set, None, None),
+            vary: a.vary.clone(),
+            target: a.target.clone(),
+            photons: a.photons,
+            seeds: a.seeds,
+            seed: a.seed,
+            tolerance: a.tolerance,
+            engine: a.engine.into(),
+            threads,
+            out: a.out.clone(),
+            progress: true,
+        },
+        &mut |line| eprintln!("{line}"),
+    )?;
     let opt = &done.optimum;
     let vary = &opt.vary;
     for s in &opt.searches {
@@ -92,6 +95,12 @@ pub fn optimise(a: &OptimiseArgs) -> Result<(), Error> {
         f(t.and_then(|t| t.cct_k), 0),
         f(t.and_then(|t| t.ra), 1)
     );
+    if let (Some(false), Some(miss)) = (opt.reachable, opt.miss_uv) {
+        eprintln!(
+            "warning: the target {} is not reachable by varying {} over {} to {}: the best point is {:.4} away in u'v' (reached means within {}); CCT {} K, Duv {} there",
+            a.target, vary.key, vary.from, vary.to, miss, crate::design::optimise::REACHED_UV, f(p.cct_k, 0), f(p.duv, 4)
+        );
+    }
     eprintln!("written {}", done.path.display());
     Ok(())
 }

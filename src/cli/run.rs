@@ -48,6 +48,13 @@ pub struct RunArgs {
     /// Continue from a checkpoint tally of the same run.
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Stop when a figure's standard error is reached: xy=1e-4, d=0.005 or flux=0.1%
+    /// (repeat for several; all must be met). The photon count is then the cap.
+    #[arg(long, value_name = "FIGURE=ERROR")]
+    pub until: Vec<String>,
+    /// Seconds between progress lines when stderr is not a terminal (a log); 0: none.
+    #[arg(long, value_name = "SECONDS", default_value_t = 30.0)]
+    pub progress_every: f64,
 }
 
 /// Collect `--photons`, `--seed`, `--estimator` as overrides so they are validated like the
@@ -69,6 +76,13 @@ pub fn overrides(a: &RunArgs) -> Vec<String> {
 
 pub fn run(a: &RunArgs) -> Result<(), Error> {
     let threads = threads_of(a.threads)?;
+    let until = crate::report::precision::parse_targets(&a.until)?;
+    if !(a.progress_every >= 0.0 && a.progress_every.is_finite()) {
+        return Err(Error::input(format!(
+            "--progress-every {}: must be a number of seconds, 0 or more",
+            a.progress_every
+        )));
+    }
     let done = production::run(&RunRequest {
         config: a.config.clone(),
         overrides: overrides(a),
@@ -79,6 +93,8 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         checkpoint_every_s: a.checkpoint_every,
         resume: a.resume.clone(),
         progress: true,
+        progress_every_s: a.progress_every,
+        until,
     })?;
     let summary = &done.summary;
     print_summary(&done.scene, summary);
@@ -125,6 +141,18 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary) {
         eprintln!(
             "all escaping light: {:.4e} W, {:.4} lm, xy = ({:.4}, {:.4})",
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
+        );
+    }
+    if let Some(u) = &summary.until {
+        eprintln!(
+            "until: {} after {} photons ({})",
+            if u.met {
+                "targets met"
+            } else {
+                "targets NOT met"
+            },
+            u.photons,
+            crate::production::run::reached_text(&u.reached, &u.targets)
         );
     }
     for w in &summary.warnings {

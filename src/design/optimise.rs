@@ -75,6 +75,23 @@ pub struct Optimum {
     pub searches: Vec<SeedSearch>,
     /// The design traced at the optimum (first seed, finest photon count).
     pub at_optimum: DesignPoint,
+    /// For `cct=` and `xy=`: whether the best point meets the target to within
+    /// `REACHED_UV`, and how far it is (u'v'); `None` for `white`, which is a minimum.
+    pub reachable: Option<bool>,
+    pub miss_uv: Option<f64>,
+}
+
+/// A target counts as reached within this u'v' distance: about the radius of a one-step
+/// MacAdam ellipse (ANSI C78.377 quadrangles span some 7 steps).
+pub const REACHED_UV: f64 = 0.001;
+
+/// Photons a search of `settings` traces per seed (the scan, the golden steps and their
+/// refinement; the widths shrink on a fixed schedule, so this is exact for a minimum inside
+/// the scan) plus the final run at the optimum.
+pub fn photons_planned(settings: &OptimiseSettings, from: f64, to: f64) -> u64 {
+    let mid = 0.5 * (from + to);
+    let (.., traced, _) = search(&mut |v, _| (v - mid).powi(2), from, to, settings);
+    traced * settings.seeds.len() as u64 + settings.photons * settings.max_refine.max(1)
 }
 
 /// Two-sided 95 % Student-t quantile for `dof` degrees of freedom.
@@ -226,6 +243,10 @@ pub fn optimise(
     let p = prepare_one(config, &ov, &vary.key, mean)?;
     bar.set_message("at the optimum");
     let r = trace_value(&p.scene, workers.engine, workers.threads, bar);
+    let at_optimum = design_point(mean, &p.scene, &r, p.build_s);
+    let objective_at = target
+        .uv_prime()
+        .and_then(|_| target.objective(&at_optimum));
     Ok(Optimum {
         vary: vary.clone(),
         target,
@@ -236,7 +257,9 @@ pub fn optimise(
         std_error,
         ci95: [mean - half, mean + half],
         searches,
-        at_optimum: design_point(mean, &p.scene, &r, p.build_s),
+        reachable: objective_at.map(|o| o <= REACHED_UV),
+        miss_uv: objective_at,
+        at_optimum,
     })
 }
 

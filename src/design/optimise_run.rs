@@ -37,6 +37,9 @@ pub struct OptimiseRequest {
     pub progress: bool,
 }
 
+/// What `optimise_to_dir` tells its caller before tracing: the photons it will trace.
+pub type Notice<'a> = &'a mut dyn FnMut(&str);
+
 /// A finished optimisation.
 pub struct OptimiseOutcome {
     /// The result, as written to optimum.json.
@@ -47,7 +50,10 @@ pub struct OptimiseOutcome {
 
 /// Run the optimisation `req` describes; both ends of the interval are built before
 /// anything is traced.
-pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> {
+pub fn optimise_to_dir(
+    req: &OptimiseRequest,
+    notice: Notice<'_>,
+) -> Result<OptimiseOutcome, Error> {
     let vary = VaryRange::parse(&req.vary)?;
     let target = Target::parse(&req.target)?;
     if req.seeds == 0 || req.photons == 0 {
@@ -93,9 +99,12 @@ pub fn optimise_to_dir(req: &OptimiseRequest) -> Result<OptimiseOutcome, Error> 
     }
     // claimed (created, probed, locked) after validation and before any photon is traced
     let _lock = crate::io::outdir::claim(&out, "optimum.json")?;
-    // The bar counts the photons of the scan, the golden steps and the refinement: an
-    // estimate (about 30 base runs per seed), so the ETA is approximate.
-    let bar = progress_bar(req.photons * 30 * req.seeds as u64, req.progress);
+    let planned = super::optimise::photons_planned(&settings, vary.from, vary.to);
+    notice(&format!(
+        "optimise: about {planned} photons to trace ({} seeds of --photons {} with scan, golden steps and up to {}x refinement); lower --photons or --seeds for a quicker answer",
+        req.seeds, req.photons, settings.max_refine
+    ));
+    let bar = progress_bar(planned, req.progress);
     let opt = optimise(
         &req.config,
         base,

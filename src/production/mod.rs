@@ -7,6 +7,8 @@
 
 pub mod header;
 pub mod paths;
+pub mod plan;
+pub mod progress_log;
 pub mod resume;
 pub mod run;
 pub mod shard;

@@ -1,11 +1,13 @@
 //! [`run`]: load, trace (with checkpoints, resume, a shard) and write a run's files.
 
 use super::header::{tally_header, Progress};
+use super::progress_log::ProgressLog;
 use super::{paths, resume::resume_point, shard, signals};
 use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
 use crate::io::outdir;
 use crate::pipeline::{batch_count, RunResult};
+use crate::report::precision::{self, Target};
 use crate::report::{Provenance, Summary};
 use crate::scene::Scene;
 use crate::tally::file::{TallyFile, TallyHeader};
@@ -34,8 +36,14 @@ pub struct RunRequest {
     pub checkpoint_every_s: Option<f64>,
     /// Continue from this checkpoint tally of the same run.
     pub resume: Option<PathBuf>,
-    /// Show a progress bar on stderr (when it is a terminal).
+    /// Show a progress bar on stderr (when it is a terminal), else a progress line every
+    /// `progress_every_s` seconds.
     pub progress: bool,
+    /// Seconds between progress lines when stderr is not a terminal (a log).
+    pub progress_every_s: f64,
+    /// Stop at the first batch where every target's standard error is reached; the photon
+    /// count is then the cap. The run is written as the run of the photons it traced.
+    pub until: Vec<Target>,
 }
 
 /// A finished run.
@@ -96,7 +104,8 @@ impl Plan {
 /// is reported on stderr and the run goes on; only the final write's failure fails the run.
 /// The resume note and the progress bar go to stderr.
 pub fn run(req: &RunRequest) -> Result<Produced, Error> {
-    let plan = plan(req)?;
+    let plan = plan(req, &req.overrides)?;
+    check_until(req, &plan)?;
     let threads = req.threads.max(1);
     let (resume, first) = match &req.resume {
         None => (None, plan.assigned.0),
@@ -117,7 +126,12 @@ pub fn run(req: &RunRequest) -> Result<Produced, Error> {
     let _lock = outdir::claim(&plan.out, &guarded)?;
     // no stale summary may survive a failed run
     let _ = std::fs::remove_file(&plan.summary_path);
-    let result = trace_checkpointed(req, &plan, resume, first, &stop);
+    let (result, reached) = trace_checkpointed(req, &plan, resume, first, &stop);
+    let signalled = stop.load(Ordering::Relaxed) && reached.is_none();
+    let (plan, result) = match reached {
+        Some(tally) => restate_stopped(req, plan, result, tally)?,
+        None => (plan, result),
+    };
     let file = TallyFile {
         header: plan.header(
             req.engine,
@@ -126,7 +140,7 @@ pub fn run(req: &RunRequest) -> Result<Produced, Error> {
         tally: result.tally.clone(),
     };
     file.write(&plan.tally_path)?;
-    if stop.load(Ordering::Relaxed) || !file.complete() {
+    if signalled || !file.complete() {
         return Err(Error::Interrupted(format!(
             "interrupted: {} {} photons traced; their tally is in {} (resume with --resume {}, or read it with fluoray report)",
             result.tally.photons,
@@ -158,8 +172,8 @@ fn file_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Check the request, build the scene and place its files.
-fn plan(req: &RunRequest) -> Result<Plan, Error> {
+/// Check the request, build the scene (with `overrides`) and place its files.
+fn plan(req: &RunRequest, overrides: &[String]) -> Result<Plan, Error> {
     if let Some(s) = req.checkpoint_every_s {
         if !(s > 0.0 && s.is_finite()) {
             return Err(Error::input(format!(
@@ -171,7 +185,7 @@ fn plan(req: &RunRequest) -> Result<Plan, Error> {
         Some(spec) => shard::parse_shard(spec, |v| std::env::var(v).ok())?,
         None => (0, 1),
     };
-    let scene = crate::scene::load(&req.config, &req.overrides)?;
+    let scene = crate::scene::load(&req.config, overrides)?;
     let out = req
         .out
         .clone()
@@ -190,22 +204,41 @@ fn plan(req: &RunRequest) -> Result<Plan, Error> {
 
 /// Trace batches `first..` of the shard, continuing `resume`, writing a checkpoint tally
 /// every `checkpoint_every_s` (a failed one is reported on stderr and tracing goes on); the
-/// result's wall time includes the checkpoints'.
+/// result's wall time includes the checkpoints'. With `--until` targets, the tally after the
+/// first batch (in batch order) that meets them all is returned beside the result, and the
+/// batches after it are stopped: which batch that is depends on the tallies alone.
 fn trace_checkpointed(
     req: &RunRequest,
     plan: &Plan,
     resume: Option<TallyFile>,
     first: u64,
     stop: &AtomicBool,
-) -> RunResult {
+) -> (RunResult, Option<RunTally>) {
     let bar = photon_bar(plan.scene.run.photons, req.progress);
     let prior_wall = resume.as_ref().map_or(0.0, |f| f.header.wall_s);
-    bar.inc(resume.as_ref().map_or(0, |f| f.tally.photons));
+    let done_before = resume.as_ref().map_or(0, |f| f.tally.photons);
+    bar.inc(done_before);
+    let mut log = ProgressLog::new(
+        plan.scene.run.photons,
+        done_before,
+        req.progress && bar.is_hidden(),
+        req.progress_every_s,
+    );
     let started = Instant::now();
     let mut last_checkpoint = Instant::now();
     let threads = req.threads.max(1);
+    let mut reached: Option<RunTally> = None;
     let mut on_batch = |p: u64, t: &RunTally| {
+        if reached.is_some() {
+            return;
+        }
         bar.inc(p);
+        log.update(t.photons);
+        if precision::all_met(&plan.scene, t, &req.until) {
+            reached = Some(t.clone());
+            stop.store(true, Ordering::Relaxed);
+            return;
+        }
         let Some(every) = req.checkpoint_every_s else {
             return;
         };
@@ -235,10 +268,106 @@ fn trace_checkpointed(
         },
     );
     bar.finish_and_clear();
-    RunResult {
-        wall_s: prior_wall + result.wall_s,
-        ..result
+    (
+        RunResult {
+            wall_s: prior_wall + result.wall_s,
+            ..result
+        },
+        reached,
+    )
+}
+
+/// `--until` needs a whole run (a shard cannot judge the run's precision: size shards with
+/// `fluoray plan`) and figures the scene has.
+fn check_until(req: &RunRequest, plan: &Plan) -> Result<(), Error> {
+    if req.until.is_empty() {
+        return Ok(());
     }
+    if plan.shard.1 > 1 {
+        return Err(Error::input(
+            "--until with --shard: a shard cannot judge the run's precision; size the run with `fluoray plan CONFIG --until ...` and submit its --photons",
+        ));
+    }
+    req.until
+        .iter()
+        .try_for_each(|t| t.check_scene(&plan.scene))
+}
+
+/// The run stopped at its targets after `tally.photons` of its cap: rebuild it as the run of
+/// that many photons (its files, header and weights), so that its tally reads, merges and
+/// reports like any complete run.
+fn restate_stopped(
+    req: &RunRequest,
+    capped: Plan,
+    result: RunResult,
+    tally: RunTally,
+) -> Result<(Plan, RunResult), Error> {
+    let traced = tally.photons;
+    let mut overrides = req.overrides.clone();
+    overrides.push(format!("run.photons={traced}"));
+    let plan = plan(req, &overrides)?;
+    let factor = capped.scene.run.photons as f64 / traced as f64;
+    let tally = tally.reweighted(factor, plan.scene.fixed_scale());
+    Ok((
+        plan,
+        RunResult {
+            tally,
+            interrupted: false,
+            ..result
+        },
+    ))
+}
+
+/// Add the `--until` outcome to the summary (rewritten): the targets, what was reached, and
+/// whether the run stopped at them or at its cap.
+fn note_until(req: &RunRequest, plan: &Plan, summary: &mut Summary, result: &RunResult) {
+    let reached = precision::measure(&plan.scene, &result.tally);
+    let met = precision::all_met(&plan.scene, &result.tally, &req.until);
+    if !met {
+        let need = precision::photons_needed(&reached, result.tally.photons, &req.until);
+        let message = format!(
+            "--until {} not met at the cap of {} photons ({})",
+            labels(&req.until),
+            result.tally.photons,
+            reached_text(&reached, &req.until),
+        );
+        let advice = need.map_or("a larger --photons cap".to_string(), |n| {
+            format!("--photons {n} (errors fall as 1/sqrt(photons))")
+        });
+        summary.warnings.push(crate::diagnostics::Warning::new(
+            "until_not_met",
+            message,
+            Some(advice),
+        ));
+    }
+    summary.until = Some(crate::report::summary::UntilOutcome {
+        targets: req.until.clone(),
+        reached,
+        met,
+        photons: result.tally.photons,
+    });
+}
+
+fn labels(targets: &[Target]) -> String {
+    targets
+        .iter()
+        .map(|t| t.label())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// "xy 2.1e-4 > 1e-4, d 0.004 <= 0.005"
+pub fn reached_text(p: &precision::Precision, targets: &[Target]) -> String {
+    targets
+        .iter()
+        .map(|t| {
+            let name = t.label();
+            let name = name.split('=').next().unwrap_or("");
+            let op = if t.met(p) { "<=" } else { ">" };
+            format!("{name} {:.2e} {op} {:.2e}", t.reached(p), t.std_error())
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The summary and reports of a finished run (of a shard: its summary only, marked
@@ -250,7 +379,10 @@ fn write_reports(
     result: &RunResult,
 ) -> Result<Summary, Error> {
     let provenance = Provenance::of_header(&file.header);
-    let s = crate::report::summarise_with(&plan.scene, result, &req.config, &provenance);
+    let mut s = crate::report::summarise_with(&plan.scene, result, &req.config, &provenance);
+    if !req.until.is_empty() {
+        note_until(req, plan, &mut s, result);
+    }
     if plan.shard.1 == 1 {
         return crate::report::write_outputs_of(&plan.scene, result, &plan.out, s);
     }

@@ -6,6 +6,7 @@ pub mod font;
 pub mod from_tally;
 pub mod lighting;
 pub mod map_image;
+pub mod precision;
 pub mod profile;
 pub mod summary;
 

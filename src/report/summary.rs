@@ -60,6 +60,19 @@ pub struct Summary {
     /// Where the methods are out of their depth (`crate::diagnostics`): code, message and
     /// the safer method, if any.
     pub warnings: Vec<crate::diagnostics::Warning>,
+    /// A run to target precision (`--until`): the targets, what was reached, whether they
+    /// were met before the photon cap.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub until: Option<UntilOutcome>,
+}
+
+/// The outcome of `--until`.
+#[derive(Clone, Debug, Serialize)]
+pub struct UntilOutcome {
+    pub targets: Vec<crate::report::precision::Target>,
+    pub reached: crate::report::precision::Precision,
+    pub met: bool,
+    pub photons: u64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -336,6 +349,7 @@ pub fn summarise_with(
         engine: result.engine.to_string(),
         complete: !result.interrupted && traced.photons == scene.run.photons,
         warnings: crate::diagnostics::all(scene, t),
+        until: None,
     }
 }
 

@@ -11,6 +11,7 @@ mod fuzz;
 pub mod layout;
 pub mod merge;
 pub mod moments;
+mod restate;
 
 pub use digest::tally_digest;
 pub use figures::{FigureGroups, FigureSet, COMPONENTS, FIGURE_GROUPS};
