@@ -113,3 +113,58 @@ fn sweep_writes_its_table_and_figures() {
         assert!(out.path().join(f).metadata().unwrap().len() > 1000, "{f}");
     }
 }
+
+#[test]
+fn optimise_states_its_photon_cost_and_an_unreachable_target() {
+    // the LED's colour runs from blue to yellow well off the Planckian locus near 5000 K
+    // (Duv above 0.01 at its closest), so cct=5000 cannot be met to 0.001 in u'v'
+    let out = tempfile::tempdir().unwrap();
+    let (code, err) = fluoray(&[
+        "optimise",
+        led().to_str().unwrap(),
+        "--vary",
+        "cap.phosphor.volume_fraction=0.02:0.2",
+        "--target",
+        "cct=5000",
+        "--photons",
+        "1000",
+        "--seeds",
+        "1",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let opt: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("optimum.json")).unwrap()).unwrap();
+    assert_eq!(opt["reachable"], false, "{err}");
+    assert!(opt["miss_uv"].as_f64().unwrap() > 0.001);
+    assert!(err.contains("is not reachable"), "{err}");
+    // the cost said up front is what was traced: the searches and the run at the optimum
+    let said: u64 = err
+        .split("about ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("a photon cost line");
+    let traced: u64 = opt["searches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["photons_traced"].as_u64().unwrap())
+        .sum::<u64>()
+        + opt["at_optimum"]["photons"].as_u64().unwrap();
+    // exact when the scan's best point is inside it (else an upper bound: a minimum at an
+    // end of the interval leaves a narrower bracket and fewer golden steps)
+    let scan = opt["searches"][0]["scan"].as_array().unwrap();
+    let best = (0..scan.len())
+        .min_by(|&a, &b| {
+            let o = |i: usize| scan[i][1].as_f64().unwrap_or(f64::INFINITY);
+            o(a).total_cmp(&o(b))
+        })
+        .unwrap();
+    if best > 0 && best + 1 < scan.len() {
+        assert_eq!(said, traced, "{err}");
+    } else {
+        assert!(said >= traced, "{said} < {traced}: {err}");
+    }
+}

@@ -6,7 +6,10 @@
 #
 #   sbatch --dependency=afterok:1234 scripts/slurm/merge.sbatch CONFIG SHARDS OUT
 #
-# Arguments win over the environment (CONFIG, SHARDS, OUT; FLUORAY as in run_array.sbatch).
+# Arguments win over the environment (CONFIG, SHARDS, OUT; FLUORAY as in run_array.sbatch:
+# PATH, else target/release/fluoray of the submit directory).
+# If a shard fails, afterok can never be satisfied: --kill-on-invalid-dep (below) has SLURM
+# cancel this job then instead of leaving it pending for ever.
 # CONFIG only names the run (<name> = its file stem); the scene is rebuilt from the config
 # stored in the tally. Fails (exit 2) unless all N shards are there, unless ALLOW_PARTIAL=1:
 # then it merges what there is and the report is marked incomplete.
@@ -14,15 +17,26 @@
 #SBATCH --job-name=fluoray-merge
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=1
+#SBATCH --time=00:30:00
+#SBATCH --mem=2G
+#SBATCH --kill-on-invalid-dep=yes
 #SBATCH --output=slurm-%j.out
 set -euo pipefail
 
 CONFIG=${1:-${CONFIG:-}}
 SHARDS=${2:-${SHARDS:-}}
 OUT=${3:-${OUT:-}}
-FLUORAY=${FLUORAY:-fluoray}
 
 die() { echo "merge.sbatch: $*" >&2; exit 2; }
+if [ -z "${FLUORAY:-}" ]; then
+    if command -v fluoray >/dev/null; then
+        FLUORAY=$(command -v fluoray)
+    elif [ -x "${SLURM_SUBMIT_DIR:-.}/target/release/fluoray" ]; then
+        FLUORAY="${SLURM_SUBMIT_DIR:-.}/target/release/fluoray"
+    else
+        die "no fluoray on PATH and no ${SLURM_SUBMIT_DIR:-.}/target/release/fluoray; build it (cargo build --release) or set FLUORAY"
+    fi
+fi
 [ -n "$CONFIG" ] || die "no CONFIG (argument 1 or \$CONFIG)"
 [ -n "$SHARDS" ] || die "no SHARDS (argument 2 or \$SHARDS)"
 [ -n "$OUT" ] || die "no OUT (argument 3 or \$OUT)"

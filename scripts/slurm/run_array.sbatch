@@ -8,7 +8,8 @@
 #   CONFIG=... PHOTONS=... OUT=... sbatch --array=0-7 scripts/slurm/run_array.sbatch
 #
 # Arguments win over the environment. Other knobs (environment):
-#   FLUORAY      the binary (default: fluoray on PATH)
+#   FLUORAY      the binary (default: fluoray on PATH, else target/release/fluoray of the
+#                directory sbatch was run in, e.g. this checkout)
 #   THREADS      transport threads (default: SLURM_CPUS_PER_TASK, else 1); results do not
 #                depend on it
 #   CHECKPOINT   seconds between checkpoint tallies (default 600)
@@ -21,10 +22,15 @@
 # different run. The array size is the shard count: ids must be 0..N-1 (a throttle such as
 # --array=0-63%8 is fine).
 #
+# The --time and --mem below are hints for a shard of about an hour: `fluoray plan CONFIG
+# --until ...` prints the values for your run; override them on the sbatch command line.
+#
 #SBATCH --job-name=fluoray-shard
 #SBATCH --array=0-3
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=1
+#SBATCH --time=02:00:00
+#SBATCH --mem=2G
 #SBATCH --output=slurm-%A_%a.out
 #SBATCH --signal=B:TERM@120
 set -euo pipefail
@@ -32,11 +38,21 @@ set -euo pipefail
 CONFIG=${1:-${CONFIG:-}}
 PHOTONS=${2:-${PHOTONS:-}}
 OUT=${3:-${OUT:-}}
-FLUORAY=${FLUORAY:-fluoray}
 CHECKPOINT=${CHECKPOINT:-600}
 THREADS=${THREADS:-${SLURM_CPUS_PER_TASK:-1}}
 
 die() { echo "run_array.sbatch: $*" >&2; exit 2; }
+# sbatch runs a copy of this script from its spool directory: look for the binary on PATH,
+# then in the directory the job was submitted from
+if [ -z "${FLUORAY:-}" ]; then
+    if command -v fluoray >/dev/null; then
+        FLUORAY=$(command -v fluoray)
+    elif [ -x "${SLURM_SUBMIT_DIR:-.}/target/release/fluoray" ]; then
+        FLUORAY="${SLURM_SUBMIT_DIR:-.}/target/release/fluoray"
+    else
+        die "no fluoray on PATH and no ${SLURM_SUBMIT_DIR:-.}/target/release/fluoray; build it (cargo build --release) or set FLUORAY"
+    fi
+fi
 [ -n "$CONFIG" ] || die "no CONFIG (argument 1 or \$CONFIG)"
 [ -n "$PHOTONS" ] || die "no PHOTONS (argument 2 or \$PHOTONS)"
 [ -n "$OUT" ] || die "no OUT (argument 3 or \$OUT)"

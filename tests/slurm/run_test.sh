@@ -157,6 +157,8 @@ if [ -f "$CONF" ] && ! grep -qxF "$MARK" "$CONF"; then
     die "$CONF exists and was not written by this test; not overwriting it (move it away to run the test)"
 fi
 CPUS=$(nproc)
+# the scripts ask for --mem: the node must offer memory (90 % of this machine's, MB)
+MEM_MB=$(awk '/^MemTotal:/ { print int($2 / 1024 * 0.9) }' /proc/meminfo)
 mkdir -p /etc/slurm
 cat >"$CONF" <<EOC
 $MARK
@@ -185,7 +187,7 @@ SlurmctldLogFile=/var/log/slurm/slurmctld.log
 SlurmdLogFile=/var/log/slurm/slurmd.log
 SlurmctldPort=6817
 SlurmdPort=6818
-NodeName=localhost NodeAddr=127.0.0.1 CPUs=$CPUS State=UNKNOWN
+NodeName=localhost NodeAddr=127.0.0.1 CPUs=$CPUS RealMemory=$MEM_MB State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 SchedulerParameters=bf_interval=1,sched_min_interval=100000
 EOC
@@ -367,6 +369,57 @@ for f in "$WORK"/single/*.csv; do
         fail "$b differs between the merged and the single run"
     fi
 done
+
+# ---------------------------------------------------------------- 6. as the README submits
+# the two .sbatch files straight from the checkout, with no FLUORAY and no fluoray on PATH:
+# they find target/release/fluoray in the submit directory
+t=$(date +%s.%N)
+DIRECT="$WORK/direct"
+mkdir -p "$DIRECT"
+D_ARRAY=$(cd "$REPO" && env -u FLUORAY PATH=/usr/bin:/bin:/usr/sbin:/sbin sbatch --parsable \
+    --array=0-1 --output="$DIRECT/shard-%A_%a.out" scripts/slurm/run_array.sbatch "$CONFIG" 8192 "$DIRECT") ||
+    die "direct sbatch of run_array.sbatch failed"
+D_ARRAY=${D_ARRAY%%;*}
+D_MERGE=$(cd "$REPO" && env -u FLUORAY PATH=/usr/bin:/bin:/usr/sbin:/sbin sbatch --parsable \
+    --dependency="afterok:$D_ARRAY" --output="$DIRECT/merge-%j.out" scripts/slurm/merge.sbatch "$CONFIG" 2 "$DIRECT") ||
+    die "direct sbatch of merge.sbatch failed"
+D_MERGE=${D_MERGE%%;*}
+JOBS+=("$D_ARRAY" "$D_MERGE")
+if msg=$(wait_job "$D_ARRAY" 2 180) && msg=$(wait_job "$D_MERGE" 1 120); then
+    pass "submitted directly (no FLUORAY, no fluoray on PATH): array $D_ARRAY and merge $D_MERGE COMPLETED ($(since "$t") s)"
+else
+    tail -n 5 "$DIRECT"/*.out 2>/dev/null || true
+    fail "direct submission: $msg"
+fi
+is_complete "$DIRECT/summary.json" 2>/dev/null || fail "direct submission: no complete $DIRECT/summary.json"
+
+# ---------------------------------------------------------------- 7. a failing shard
+# an array whose tasks fail (a bad photon count): the merge that depends on it with afterok
+# is cancelled (merge.sbatch asks --kill-on-invalid-dep), it does not stay pending for ever
+t=$(date +%s.%N)
+FAILING="$WORK/failing"
+mkdir -p "$FAILING"
+F_ARRAY=$(cd "$REPO" && sbatch --parsable --array=0-1 --output="$FAILING/shard-%A_%a.out" \
+    scripts/slurm/run_array.sbatch "$CONFIG" not-a-number "$FAILING") || die "sbatch of the failing array failed"
+F_ARRAY=${F_ARRAY%%;*}
+F_MERGE=$(cd "$REPO" && sbatch --parsable --dependency="afterok:$F_ARRAY" --output="$FAILING/merge-%j.out" \
+    scripts/slurm/merge.sbatch "$CONFIG" 2 "$FAILING") || die "sbatch of the dependent merge failed"
+F_MERGE=${F_MERGE%%;*}
+JOBS+=("$F_ARRAY" "$F_MERGE")
+state=""
+for _ in $(seq 1 200); do
+    state=$(scontrol -o show job "$F_MERGE" 2>/dev/null | grep -oE 'JobState=[A-Z_]+' | head -n 1)
+    case "$state" in
+        JobState=CANCELLED | JobState=COMPLETED | JobState=FAILED) break ;;
+    esac
+    sleep 0.3
+done
+if [ "$state" = "JobState=CANCELLED" ]; then
+    pass "a failed shard cancels the dependent merge job $F_MERGE ($(since "$t") s)"
+else
+    fail "merge job $F_MERGE after a failed shard: ${state:-no state} (expected CANCELLED, not pending for ever)"
+fi
+[ ! -e "$FAILING/summary.json" ] || fail "a failed run wrote $FAILING/summary.json"
 
 say "timings: install ${INSTALL_S} s, daemons ${DAEMONS_S} s, array + merge ${ARRAY_MERGE_S} s"
 [ "$FAILED" -eq 0 ] || exit 1
