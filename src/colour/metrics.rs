@@ -1,11 +1,14 @@
 //! The quantities a lighting engineer reads off a spectrum, from power per bin of the
 //! simulation grid: radiant and luminous flux, luminous efficacy of radiation, xy, u'v', CCT,
-//! Duv, the colour rendering index Ra and the blue-to-converted power ratio.
+//! Duv, the colour rendering index Ra and the special indices R9-R14, the fidelity and gamut
+//! indices Rf and Rg, the ANSI C78.377 bin, and the blue-to-converted power ratio.
 
+use super::ansi::ansi_bin;
 use super::cct::cct_duv;
 use super::cmf::{BinnedCmf, KM_LM_PER_W};
 use super::cri::colour_rendering;
 use super::spd::Spd1nm;
+use super::tm30::fidelity;
 
 /// Wavelength (nm) separating the die's blue from phosphor-converted light in the
 /// blue-to-converted ratio: the valley between a 450-460 nm die and a Ce:YAG-like band.
@@ -31,6 +34,16 @@ pub struct LightMetrics {
     pub duv: Option<f64>,
     /// CIE 13.3 general colour rendering index.
     pub ra: Option<f64>,
+    /// CIE 13.3 special index R9 (strong red).
+    pub r9: Option<f64>,
+    /// CIE 13.3 special indices R9-R14 (red, yellow, green, blue, skin, leaf).
+    pub r9_r14: Option<[f64; 6]>,
+    /// CIE 224:2017 / IES TM-30 colour fidelity index Rf.
+    pub rf: Option<f64>,
+    /// IES TM-30 gamut index Rg.
+    pub rg: Option<f64>,
+    /// Nominal CCT (K) of the ANSI C78.377 quadrangle the light falls in, if any.
+    pub ansi_bin_k: Option<u32>,
     /// Power below [`BLUE_SPLIT_NM`] over power above it.
     pub blue_to_converted: Option<f64>,
 }
@@ -56,6 +69,9 @@ pub fn light_metrics(cmf: &BinnedCmf, edges_nm: &[f64], power_per_bin: &[f64]) -
     let flux_lm = KM_LM_PER_W * xyz.y;
     let c = xyz.uv_1960().and_then(cct_duv);
     let (blue, converted) = split_power(edges_nm, power_per_bin, BLUE_SPLIT_NM);
+    let spd = Spd1nm::from_bins(edges_nm, power_per_bin);
+    let cr = colour_rendering(&spd);
+    let fid = fidelity(&spd);
     LightMetrics {
         power_w,
         flux_lm,
@@ -64,7 +80,12 @@ pub fn light_metrics(cmf: &BinnedCmf, edges_nm: &[f64], power_per_bin: &[f64]) -
         uv_prime: xyz.uv_prime(),
         cct_k: c.map(|c| c.cct_k),
         duv: c.map(|c| c.duv),
-        ra: colour_rendering(&Spd1nm::from_bins(edges_nm, power_per_bin)).map(|r| r.ra),
+        ra: cr.as_ref().map(|r| r.ra),
+        r9: cr.as_ref().map(|r| r.r[8]),
+        r9_r14: cr.as_ref().map(|r| [8, 9, 10, 11, 12, 13].map(|i| r.r[i])),
+        rf: fid.as_ref().map(|f| f.rf),
+        rg: fid.and_then(|f| f.rg),
+        ansi_bin_k: c.and_then(ansi_bin),
         blue_to_converted: (converted > 0.0).then(|| blue / converted),
     }
 }

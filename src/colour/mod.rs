@@ -17,8 +17,14 @@
 //! - [`tables_5nm`]: the 5 nm CIE tables (CIE 13.3 test colours, daylight basis, F series).
 //! - [`daylight`]: CIE daylight illuminants at any CCT.
 //! - [`cri`]: the CIE 13.3 colour rendering index Ra.
+//! - [`cam02`]: CIECAM02 and CAM02-UCS, the space of the fidelity index.
+//! - [`tm30`]: the CIE 224:2017 / IES TM-30 fidelity index Rf and gamut index Rg.
+//! - [`ansi`]: the ANSI C78.377 quadrangles of white light (nominal CCT bins).
+//! - [`quality`]: [`spectrum_colour`], every figure of a spectrum given as a CSV table.
 //! - [`metrics`]: [`LightMetrics`]: lm, lm/W, xy, u'v', CCT, Duv, Ra, blue/converted.
 
+pub mod ansi;
+pub mod cam02;
 pub mod cct;
 pub mod cmf;
 pub mod cri;
@@ -26,10 +32,12 @@ pub mod daylight;
 pub mod golden;
 pub mod metrics;
 pub mod planck;
+pub mod quality;
 pub mod spd;
 pub mod srgb;
 pub mod tables;
 pub mod tables_5nm;
+pub mod tm30;
 pub mod white;
 pub mod xyz;
 
@@ -37,6 +45,7 @@ pub use cct::{cct_duv, CctDuv};
 pub use cmf::{BinnedCmf, KM_LM_PER_W};
 pub use cri::{colour_rendering, ColourRendering};
 pub use metrics::{light_metrics, LightMetrics};
+pub use quality::spectrum_colour;
 pub use spd::Spd1nm;
 pub use srgb::{srgb8, srgb_encode, xyz_to_linear_srgb};
 pub use tables::{cmf_1nm, illuminant_a, illuminant_d65};

@@ -16,8 +16,22 @@ const TCS_CSV: &str = include_str!("data/cie_13_3_tcs_5nm.csv");
 const DAYLIGHT_CSV: &str = include_str!("data/cie_daylight_s012_5nm.csv");
 // Source: CIE 15:2004 Table T.6 (relative SPD of F1-F12, 380-780 nm), as shipped in
 // luxpy 1.12.5 (luxpy/data/spds/CIE_F_1to12.csv). Used by the tests.
+// Source: CIE 224:2017 (and IES TM-30-18) colour evaluation samples CES01-CES99, spectral
+// reflectance 380-780 nm at 5 nm, as shipped in the PyPI package colour-science 0.4.7
+// (colour/quality/datasets/tcs_cfi2017_5_nm.csv.gz, decompressed, unchanged).
+const CES_CSV: &str = include_str!("data/cie224_ces99_5nm.csv");
+// Source: CIE 15:2004 Table T.1, CIE 1964 10-degree colour-matching functions, 380-780 nm
+// at 5 nm, from colour-science 0.4.7 (MSDS_CMFS["CIE 1964 10 Degree Standard Observer"]).
+const CMF10_CSV: &str = include_str!("data/cie1964_10deg_xyz_5nm.csv");
 #[cfg(test)]
 const F_SERIES_CSV: &str = include_str!("data/cie_f1_f12_5nm.csv");
+
+/// Number of CIE 224:2017 colour evaluation samples.
+pub const CES_COUNT: usize = 99;
+/// Samples of the 5 nm grid of CIE 224:2017: 380, 385, ..., 780 nm.
+pub const CES_ROWS: usize = 81;
+/// First wavelength of that grid, nm.
+pub const CES_START_NM: f64 = 380.0;
 
 /// Number of CIE 13.3 test-colour samples (TCS01-TCS14; Ra uses the first 8).
 pub const TCS_COUNT: usize = 14;
@@ -84,6 +98,33 @@ pub fn daylight_basis_1nm() -> &'static [Vec<f64>] {
     })
 }
 
+/// Parses a 5 nm table that must span exactly 380-780 nm (the CIE 224:2017 grid).
+fn cie224_grid(name: &str, text: &str, columns: usize) -> Vec<Vec<f64>> {
+    let cols = parse_5nm(name, text, columns);
+    assert!(
+        cols[0].len() == CES_ROWS && cols[0][0].0 == CES_START_NM,
+        "embedded CIE table {name} is corrupt: must span 380-780 nm at 5 nm"
+    );
+    cols.iter()
+        .map(|c| c.iter().map(|r| r.1).collect())
+        .collect()
+}
+
+/// Spectral reflectance of CES01-CES99 at 380, 385, ..., 780 nm.
+pub fn ces_5nm() -> &'static [Vec<f64>] {
+    static T: OnceLock<Vec<Vec<f64>>> = OnceLock::new();
+    T.get_or_init(|| cie224_grid("cie224_ces99_5nm.csv", CES_CSV, CES_COUNT))
+}
+
+/// CIE 1964 10-degree x-bar, y-bar, z-bar at 380, 385, ..., 780 nm.
+pub fn cmf10_5nm() -> &'static [[f64; 3]] {
+    static T: OnceLock<Vec<[f64; 3]>> = OnceLock::new();
+    T.get_or_init(|| {
+        let c = cie224_grid("cie1964_10deg_xyz_5nm.csv", CMF10_CSV, 3);
+        (0..CES_ROWS).map(|i| [c[0][i], c[1][i], c[2][i]]).collect()
+    })
+}
+
 /// CIE fluorescent illuminant F`n` (1-12) at 1 nm (zero outside 380-780 nm).
 #[cfg(test)]
 pub fn f_series_1nm(n: usize) -> Vec<f64> {
@@ -105,6 +146,10 @@ mod tests {
         let b = daylight_basis_1nm();
         assert_eq!((b[0][200], b[1][200], b[2][200]), (100.0, 0.0, 0.0));
         assert_eq!(f_series_1nm(2)[0], 0.0);
+        assert_eq!(ces_5nm().len(), CES_COUNT);
+        // CES01 at 380 nm is 0.6359; y-bar_10(555 nm) = 0.99911 (CIE 15 Table T.1).
+        assert_eq!(ces_5nm()[0][0], 0.6359);
+        assert_eq!(cmf10_5nm()[35][1], 0.99911);
     }
 
     #[test]
