@@ -19,11 +19,13 @@
 //! - [`cri`]: the CIE 13.3 colour rendering index Ra.
 //! - [`cam02`]: CIECAM02 and CAM02-UCS, the space of the fidelity index.
 //! - [`tm30`]: the CIE 224:2017 / IES TM-30 fidelity index Rf and gamut index Rg.
+//! - [`binning`]: the binning error of colour, a coarse grid against a fine one.
 //! - [`ansi`]: the ANSI C78.377 quadrangles of white light (nominal CCT bins).
 //! - [`quality`]: [`spectrum_colour`], every figure of a spectrum given as a CSV table.
 //! - [`metrics`]: [`LightMetrics`]: lm, lm/W, xy, u'v', CCT, Duv, Ra, blue/converted.
 
 pub mod ansi;
+pub mod binning;
 pub mod cam02;
 pub mod cct;
 pub mod cmf;

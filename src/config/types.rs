@@ -110,6 +110,21 @@ pub struct GridConfig {
     pub lo_nm: Option<f64>,
     pub hi_nm: Option<f64>,
     pub bins: Option<usize>,
+    /// Where the bin edges go (default: uniform).
+    #[serde(default)]
+    pub placement: GridPlacement,
+}
+
+/// How the spectral grid's bins are placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GridPlacement {
+    /// Equal bins.
+    #[default]
+    Uniform,
+    /// Narrow bins where the scene's spectra and the colour-matching functions change
+    /// fastest (docs/model.md, "A grid placed for colour").
+    Colour,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -75,6 +75,8 @@ pub struct ColourSummary {
     pub total: Option<FigureColour>,
     /// lm, lm/W, CCT, Duv, Ra, blue/converted and packaging efficiency (report/lighting.rs).
     pub lighting: Option<super::lighting::Lighting>,
+    /// The sources' xy and CCT on the grid against bins of about 1 nm: the binning error.
+    pub binning: Option<crate::colour::binning::BinningError>,
 }
 
 /// Colour of a figure, each value with its jackknife standard error.
@@ -314,6 +316,7 @@ pub fn summarise_with(
             central,
             total,
             lighting: Some(super::lighting::lighting(scene, t)),
+            binning: scene.colour_binning.clone(),
         },
         detectors,
         figures: scene

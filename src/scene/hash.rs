@@ -24,6 +24,9 @@ impl Fnv {
 pub fn scene_hash(scene: &Scene) -> String {
     let mut h = Fnv(crate::io::fnv::Fnv1a::new());
     h.floats(&[scene.grid.lo_nm, scene.grid.hi_nm, scene.grid.bins as f64]);
+    if let Some(e) = &scene.grid.edges {
+        h.floats(e);
+    }
     for m in &scene.media {
         h.floats(&[m.refractive_index]);
         let g: Vec<f64> = (0..scene.grid.bins).map(|k| m.phase.mean_cos(k)).collect();

@@ -87,6 +87,8 @@ pub struct Scene {
     /// Bin-averaged CIE 1931 2-degree colour-matching functions on the grid.
     pub cmf: BinnedCmf,
     pub colour: Option<ColourZone>,
+    /// The sources' colour on the grid against a fine grid (`scene::build::grid`).
+    pub colour_binning: Option<crate::colour::binning::BinningError>,
     /// The scene's objects as entities (the source of truth the tables above are read from):
     /// names, bodies with their media and medium facts, surfaces, sources with their facts,
     /// detectors. Queried outside the hot path (`entities`).

@@ -85,7 +85,7 @@ impl SpectralFn {
     /// Integral over each bin (a density becomes power per bin).
     pub fn bin_power(&self, grid: &SpectralGrid) -> Vec<f64> {
         match self {
-            SpectralFn::Constant(c) => vec![c * grid.width_nm(); grid.bins],
+            SpectralFn::Constant(c) => (0..grid.bins).map(|k| c * grid.bin_width_nm(k)).collect(),
             SpectralFn::Table(t) => bin_integrals(t, grid),
             SpectralFn::Gaussian(g) => {
                 let s = Self::sigma(g);
@@ -113,8 +113,20 @@ impl SpectralFn {
             other => Ok(other
                 .bin_power(grid)
                 .into_iter()
-                .map(|p| p / grid.width_nm())
+                .enumerate()
+                .map(|(k, p)| p / grid.bin_width_nm(k))
                 .collect()),
+        }
+    }
+
+    /// The function's value at `lambda_nm`.
+    pub fn value_at(&self, lambda_nm: f64) -> f64 {
+        match self {
+            SpectralFn::Constant(c) => *c,
+            SpectralFn::Table(t) => t.eval(lambda_nm),
+            SpectralFn::Gaussian(g) => {
+                g.peak * (-0.5 * ((lambda_nm - g.peak_nm) / Self::sigma(g)).powi(2)).exp()
+            }
         }
     }
 

@@ -53,6 +53,26 @@ impl YieldInput {
         }
     }
 
+    /// The shape of the emission (a parametric band at its peak, a CSV matrix's rows summed
+    /// over excitation), for placing the grid; `None` if it cannot be read.
+    pub fn emission_shape(&self) -> Option<super::spectra::SpectralFn> {
+        use super::spectra::SpectralFn;
+        match (&self.config.yield_matrix, &self.csv) {
+            (YieldConfig::Parametric { parametric: p }, _) => {
+                Some(SpectralFn::Gaussian(crate::config::GaussianBand {
+                    peak_nm: p.emission_peak_nm,
+                    fwhm_nm: p.emission_fwhm_nm,
+                    peak: 1.0,
+                }))
+            }
+            (_, Some((_, text))) => {
+                let (nm, sum) = YieldMatrix::csv_summed_emission(text)?;
+                Tabulated::new(nm, sum).ok().map(SpectralFn::Table)
+            }
+            _ => None,
+        }
+    }
+
     /// Emission width and excitation coverage, for the diagnostics.
     pub fn facts(&self) -> FluorescenceFacts {
         match (&self.config.yield_matrix, &self.csv) {

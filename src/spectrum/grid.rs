@@ -1,17 +1,22 @@
-//! The common spectral grid: uniform bins in vacuum wavelength (nm). Every spectral
-//! quantity of the scene is resampled onto it before tracing.
+//! The common spectral grid: bins in vacuum wavelength (nm), uniform unless built from
+//! explicit edges (a grid placed for colour, `scene::build::grid`). Every spectral quantity
+//! of the scene is resampled onto it before tracing.
 
 use serde::{Deserialize, Serialize};
 
 /// The longest wavelength a grid may reach, nm.
 pub const MAX_NM: f64 = 1e5;
 
-/// Uniform bins spanning `[lo_nm, hi_nm]`.
+/// Bins spanning `[lo_nm, hi_nm]`: `bins` equal ones, or those between `edges`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpectralGrid {
     pub lo_nm: f64,
     pub hi_nm: f64,
     pub bins: usize,
+    /// The bin edges of a non-uniform grid (`bins + 1`, ascending, from `lo_nm` to `hi_nm`);
+    /// absent for uniform bins.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edges: Option<Vec<f64>>,
 }
 
 impl SpectralGrid {
@@ -33,17 +38,50 @@ impl SpectralGrid {
                 crate::photon::MAX_BINS
             ));
         }
-        Ok(Self { lo_nm, hi_nm, bins })
+        Ok(Self {
+            lo_nm,
+            hi_nm,
+            bins,
+            edges: None,
+        })
     }
 
+    /// A grid with the given bin edges (strictly ascending, finite, positive).
+    pub fn from_edges(edges: Vec<f64>) -> Result<Self, String> {
+        let (Some(&lo), Some(&hi)) = (edges.first(), edges.last()) else {
+            return Err("spectral grid needs at least 2 edges".into());
+        };
+        let mut g = Self::new(lo, hi, edges.len().saturating_sub(1))?;
+        if let Some(w) = edges.windows(2).find(|w| !(w[1] > w[0])) {
+            return Err(format!(
+                "spectral grid edges must ascend strictly, got {} then {} nm",
+                w[0], w[1]
+            ));
+        }
+        g.edges = Some(edges);
+        Ok(g)
+    }
+
+    /// Mean bin width, nm (the width of every bin of a uniform grid).
     pub fn width_nm(&self) -> f64 {
         (self.hi_nm - self.lo_nm) / self.bins as f64
     }
 
+    /// Width of bin `k`, nm.
+    pub fn bin_width_nm(&self, k: usize) -> f64 {
+        match &self.edges {
+            Some(e) => e[k + 1] - e[k],
+            None => self.width_nm(),
+        }
+    }
+
     pub fn edges_nm(&self) -> Vec<f64> {
-        (0..=self.bins)
-            .map(|k| self.lo_nm + k as f64 * self.width_nm())
-            .collect()
+        match &self.edges {
+            Some(e) => e.clone(),
+            None => (0..=self.bins)
+                .map(|k| self.lo_nm + k as f64 * self.width_nm())
+                .collect(),
+        }
     }
 
     pub fn centres_nm(&self) -> Vec<f64> {
@@ -51,7 +89,10 @@ impl SpectralGrid {
     }
 
     pub fn centre_nm(&self, k: usize) -> f64 {
-        self.lo_nm + (k as f64 + 0.5) * self.width_nm()
+        match &self.edges {
+            Some(e) => 0.5 * (e[k] + e[k + 1]),
+            None => self.lo_nm + (k as f64 + 0.5) * self.width_nm(),
+        }
     }
 
     /// The bin holding `lambda_nm`, if inside the grid.
@@ -59,7 +100,13 @@ impl SpectralGrid {
         if lambda_nm < self.lo_nm || lambda_nm > self.hi_nm {
             return None;
         }
-        Some((((lambda_nm - self.lo_nm) / self.width_nm()) as usize).min(self.bins - 1))
+        Some(
+            match &self.edges {
+                Some(e) => e.partition_point(|&x| x <= lambda_nm).saturating_sub(1),
+                None => ((lambda_nm - self.lo_nm) / self.width_nm()) as usize,
+            }
+            .min(self.bins - 1),
+        )
     }
 }
 
@@ -76,6 +123,20 @@ mod tests {
         assert!((g.centre_nm(0) - 383.125).abs() < 1e-12);
         assert_eq!(g.bin_of(780.0), Some(63));
         assert_eq!(g.bin_of(379.0), None);
+    }
+
+    #[test]
+    fn non_uniform_edges() {
+        let g = SpectralGrid::from_edges(vec![400.0, 450.0, 455.0, 600.0]).unwrap();
+        assert_eq!((g.lo_nm, g.hi_nm, g.bins), (400.0, 600.0, 3));
+        assert_eq!(g.centres_nm(), vec![425.0, 452.5, 527.5]);
+        assert_eq!(g.bin_width_nm(1), 5.0);
+        assert_eq!(g.bin_of(450.0), Some(1));
+        assert_eq!(g.bin_of(449.9), Some(0));
+        assert_eq!(g.bin_of(600.0), Some(2));
+        assert_eq!(g.bin_of(601.0), None);
+        assert!(SpectralGrid::from_edges(vec![400.0, 400.0, 500.0]).is_err());
+        assert!(SpectralGrid::from_edges(vec![400.0]).is_err());
     }
 
     #[test]

@@ -22,10 +22,10 @@ pub fn bin_averages(table: &Tabulated, grid: &SpectralGrid) -> Result<Vec<f64>, 
             grid.hi_nm
         ));
     }
-    let w = grid.width_nm();
     Ok(bin_integrals(table, grid)
         .into_iter()
-        .map(|p| p / w)
+        .enumerate()
+        .map(|(k, p)| p / grid.bin_width_nm(k))
         .collect())
 }
 

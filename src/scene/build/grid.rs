@@ -1,13 +1,24 @@
 //! The spectral grid: from `[grid]` where given, else derived from where the sources'
-//! spectra and the fluorescent emission carry power, rounded out to 5 nm.
+//! spectra and the fluorescent emission carry power, rounded out to 5 nm. Its bins are
+//! equal, or (`placement = "colour"`) placed where the spectra and the colour-matching
+//! functions change fastest (docs/model.md, "A grid placed for colour").
 
-use crate::config::{Config, GridConfig};
+use crate::colour::binning::{binning_error, BinningError};
+use crate::colour::cmf_1nm;
+use crate::config::{Config, GridConfig, GridPlacement};
 use crate::scene::field::{fail, FieldError};
+use crate::scene::source::Source;
 use crate::scene::spectra::SpectralFn;
 use crate::scene::yields::YieldInput;
 use crate::spectrum::SpectralGrid;
 
 const DEFAULT_BINS: usize = 64;
+/// Samples of the placement density over the grid's span.
+const DENSITY_SAMPLES: usize = 8192;
+/// Share of the bins laid uniformly whatever the spectra, so that no region (where only a
+/// coefficient varies, say) is left with a few wide bins. 0.35: the LED-like spectra of
+/// the tests reach their best colour at 0.3-0.4 (docs/model.md, "A grid placed for colour").
+const UNIFORM_SHARE: f64 = 0.35;
 
 fn widen(range: &mut Option<(f64, f64)>, r: Option<(f64, f64)>) {
     if let Some((a, b)) = r {
@@ -61,8 +72,13 @@ pub fn light_range_nm(
     range
 }
 
-/// The grid of `[grid]`, its unset fields filled from `range` (380-780 nm without one).
-pub fn grid(g: Option<&GridConfig>, range: Option<(f64, f64)>) -> Result<SpectralGrid, FieldError> {
+/// The grid of `[grid]`, its unset fields filled from `range` (380-780 nm without one);
+/// `shapes` (the sources' spectra and the fluorescent emission) place a colour grid's bins.
+pub fn grid(
+    g: Option<&GridConfig>,
+    range: Option<(f64, f64)>,
+    shapes: &[SpectralFn],
+) -> Result<SpectralGrid, FieldError> {
     let (mut lo, mut hi) = range
         .map(|(a, b)| ((a / 5.0).floor() * 5.0, (b / 5.0).ceil() * 5.0))
         .unwrap_or((380.0, 780.0));
@@ -73,5 +89,209 @@ pub fn grid(g: Option<&GridConfig>, range: Option<(f64, f64)>) -> Result<Spectra
         hi = g.hi_nm.unwrap_or(hi);
         bins = g.bins.unwrap_or(bins);
     }
-    SpectralGrid::new(lo, hi, bins).map_err(FieldError::at("grid"))
+    let uniform = SpectralGrid::new(lo, hi, bins).map_err(FieldError::at("grid"))?;
+    match g.map_or(GridPlacement::Uniform, |g| g.placement) {
+        GridPlacement::Uniform => Ok(uniform),
+        GridPlacement::Colour => SpectralGrid::from_edges(colour_edges(lo, hi, bins, shapes))
+            .map_err(FieldError::at("grid.placement")),
+    }
+}
+
+/// CIE 1931 x-bar + y-bar + z-bar slopes' magnitudes at `nm` (per nm; zero outside the table).
+fn cmf_slope(nm: f64) -> f64 {
+    let t = cmf_1nm();
+    let i = (nm - t[0].0).floor();
+    if i < 0.0 || i as usize + 1 >= t.len() {
+        return 0.0;
+    }
+    let (a, b) = (t[i as usize].1, t[i as usize + 1].1);
+    (0..3).map(|c| (b[c] - a[c]).abs()).sum()
+}
+
+/// The sum of `shapes`, each scaled to unit area over `x` (step `h`).
+fn normalised_sum(shapes: &[SpectralFn], x: &[f64], h: f64) -> Vec<f64> {
+    let mut s = vec![0.0; x.len()];
+    for f in shapes {
+        let v: Vec<f64> = x.iter().map(|&w| f.value_at(w)).collect();
+        let area = h * (v.iter().sum::<f64>() - 0.5 * (v[0] + v[v.len() - 1]));
+        if area > 0.0 {
+            for (a, b) in s.iter_mut().zip(&v) {
+                *a += b / area;
+            }
+        }
+    }
+    s
+}
+
+/// Edges of `bins` bins from `lo` to `hi`, of equal area under a density of bins made of a
+/// uniform share and (|dS/dlambda| sum_c |dc/dlambda|)^(1/3): a bin of width w whose
+/// spectrum S and colour-matching function c are locally linear has a colour error
+/// w^3 S' c' / 12, and equal shares of that error total least with bins so spread.
+pub fn colour_edges(lo: f64, hi: f64, bins: usize, shapes: &[SpectralFn]) -> Vec<f64> {
+    let n = DENSITY_SAMPLES;
+    let h = (hi - lo) / n as f64;
+    let x: Vec<f64> = (0..=n).map(|i| lo + i as f64 * h).collect();
+    let s = normalised_sum(shapes, &x, h);
+    let g: Vec<f64> = (0..=n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n));
+            let ds = (s[b] - s[a]).abs() / (x[b] - x[a]);
+            (ds * cmf_slope(x[i])).cbrt()
+        })
+        .collect();
+    let area = h * (g.iter().sum::<f64>() - 0.5 * (g[0] + g[n]));
+    let span = hi - lo;
+    let density = |v: f64| {
+        let shaped = if area > 0.0 { v / area } else { 1.0 / span };
+        UNIFORM_SHARE / span + (1.0 - UNIFORM_SHARE) * shaped
+    };
+    let mut cum = vec![0.0; n + 1];
+    for i in 1..=n {
+        cum[i] = cum[i - 1] + 0.5 * (density(g[i - 1]) + density(g[i])) * h;
+    }
+    let mut edges = vec![lo];
+    let mut i = 0;
+    for k in 1..bins {
+        let target = cum[n] * k as f64 / bins as f64;
+        while cum[i + 1] < target {
+            i += 1;
+        }
+        edges.push(x[i] + h * (target - cum[i]) / (cum[i + 1] - cum[i]));
+    }
+    edges.push(hi);
+    edges
+}
+
+/// The colour binning error of the sources' light: xy and CCT of their summed spectrum on
+/// `grid` against the same on bins of about 1 nm spanning it.
+pub fn source_binning(
+    grid: &SpectralGrid,
+    source_fns: &[(String, SpectralFn)],
+    sources: &[Source],
+) -> Option<BinningError> {
+    let span = grid.hi_nm - grid.lo_nm;
+    let fine = SpectralGrid {
+        lo_nm: grid.lo_nm,
+        hi_nm: grid.hi_nm,
+        bins: span.ceil().max(1.0) as usize,
+        edges: None,
+    };
+    let mut power = vec![0.0; grid.bins];
+    let mut fine_power = vec![0.0; fine.bins];
+    for s in sources {
+        let (_, f) = source_fns.iter().find(|(n, _)| *n == s.name)?;
+        let on_grid: f64 = f.bin_power(grid).iter().sum();
+        for (p, q) in power.iter_mut().zip(&s.spectrum) {
+            *p += s.power_w * q;
+        }
+        for (p, q) in fine_power.iter_mut().zip(f.bin_power(&fine)) {
+            *p += s.power_w * q / on_grid;
+        }
+    }
+    binning_error(&grid.edges_nm(), &power, &fine.edges_nm(), &fine_power)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectrum::Tabulated;
+
+    /// Gaussian bands (peak nm, FWHM nm, weight) tabulated every 0.05 nm, 300-900 nm.
+    fn bands(b: &[(f64, f64, f64)]) -> SpectralFn {
+        let nm: Vec<f64> = (0..=12_000).map(|i| 300.0 + 0.05 * i as f64).collect();
+        let v = nm
+            .iter()
+            .map(|&w| {
+                b.iter()
+                    .map(|&(p, f, k)| {
+                        let s = f / (8.0 * std::f64::consts::LN_2).sqrt();
+                        k * (-0.5 * ((w - p) / s).powi(2)).exp()
+                    })
+                    .sum()
+            })
+            .collect();
+        SpectralFn::Table(Tabulated::new(nm, v).unwrap())
+    }
+
+    /// The binning error of a bare source with spectrum `f` on a derived 64-bin grid.
+    fn error_of(f: &SpectralFn, placement: GridPlacement) -> BinningError {
+        let cfg = GridConfig {
+            lo_nm: None,
+            hi_nm: None,
+            bins: Some(64),
+            placement,
+        };
+        let g = grid(Some(&cfg), f.significant_range(), std::slice::from_ref(f)).unwrap();
+        let p = f.bin_power(&g);
+        let total: f64 = p.iter().sum();
+        let source = Source {
+            name: "s".into(),
+            shape: crate::scene::source::SourceShape::Point {
+                origin: glam::DVec3::ZERO,
+            },
+            power_w: 2.0,
+            spectrum: p.iter().map(|v| v / total).collect(),
+            spectrum_cdf: vec![],
+            region: 0,
+        };
+        source_binning(&g, &[("s".into(), f.clone())], &[source]).unwrap()
+    }
+
+    #[test]
+    fn colour_grid_meets_1e_4_in_xy_and_2_k_at_64_bins() {
+        // narrow dies (FWHM 18-22 nm at 445-455 nm) under broad phosphors
+        let leds = [
+            vec![(455.0, 20.0, 1.0), (565.0, 110.0, 0.75)],
+            vec![
+                (450.0, 18.0, 1.0),
+                (545.0, 100.0, 0.45),
+                (630.0, 80.0, 0.35),
+            ],
+            vec![(445.0, 22.0, 1.0), (590.0, 130.0, 0.9)],
+            vec![(455.0, 20.0, 1.0), (560.0, 115.0, 0.6)],
+        ];
+        for b in &leds {
+            let f = bands(b);
+            let (u, c) = (
+                error_of(&f, GridPlacement::Uniform),
+                error_of(&f, GridPlacement::Colour),
+            );
+            println!(
+                "{b:?}: uniform dxy {:.1e} {:.1e} dCCT {:.2} K; colour dxy {:.1e} {:.1e} dCCT {:.2} K",
+                u.dxy[0],
+                u.dxy[1],
+                u.dcct_k.unwrap(),
+                c.dxy[0],
+                c.dxy[1],
+                c.dcct_k.unwrap()
+            );
+            assert!(c.dxy.iter().all(|d| d.abs() < 1e-4), "{c:?}");
+            assert!(c.dcct_k.unwrap().abs() < 2.0, "{c:?}");
+        }
+    }
+
+    #[test]
+    fn colour_edges_span_the_grid_and_narrow_at_the_die() {
+        let f = bands(&[(455.0, 20.0, 1.0), (565.0, 110.0, 0.75)]);
+        let e = colour_edges(400.0, 780.0, 64, std::slice::from_ref(&f));
+        assert_eq!((e.len(), e[0], e[64]), (65, 400.0, 780.0));
+        assert!(e.windows(2).all(|w| w[1] > w[0]));
+        let width_at = |nm: f64| {
+            let k = e.partition_point(|&x| x <= nm) - 1;
+            e[k + 1] - e[k]
+        };
+        // the die's flanks (445, 465 nm) get bins narrower than the uniform 5.9 nm; the
+        // share laid uniformly keeps every bin below 1 / UNIFORM_SHARE times that
+        assert!(width_at(445.0) < 5.9 && width_at(465.0) < 5.9, "{e:?}");
+        let widest = e.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        assert!(widest <= 380.0 / 64.0 / UNIFORM_SHARE + 1e-9, "{widest}");
+        // no spectra: a uniform grid
+        let u = colour_edges(400.0, 500.0, 4, &[]);
+        assert!(
+            u.iter()
+                .zip([400.0, 425.0, 450.0, 475.0, 500.0])
+                .all(|(a, b)| (a - b).abs() < 1e-9),
+            "{u:?}"
+        );
+    }
 }

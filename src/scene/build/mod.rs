@@ -49,7 +49,12 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     let source_range = grid::source_range_nm(c, &source_fns)?;
     let yields = bodies::yield_inputs(c, dir)?;
     let range = grid::light_range_nm(source_range, &yields);
-    let grid = grid::grid(c.grid.as_ref(), range)?;
+    let shapes: Vec<_> = source_fns
+        .iter()
+        .map(|(_, f)| f.clone())
+        .chain(yields.iter().flatten().filter_map(|y| y.emission_shape()))
+        .collect();
+    let grid = grid::grid(c.grid.as_ref(), range, &shapes)?;
     let cmf = BinnedCmf::new(&grid.edges_nm());
 
     let mut world = hecs::World::new();
@@ -67,6 +72,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     refuse_surfaces_on_shared_faces(&bodies, &surfaces, &contacts)?;
     detectors::spawn(&mut world, c, &bodies)?;
 
+    let colour_binning = grid::source_binning(&grid, &source_fns, &sources);
     let total_power_w: f64 = sources.iter().map(|s| s.power_w).sum();
     let mut acc = 0.0;
     let source_cdf = sources
@@ -104,6 +110,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         figures,
         cmf,
         colour,
+        colour_binning,
         entities: world,
     })
 }
