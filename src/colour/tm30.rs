@@ -250,20 +250,19 @@ mod tests {
 
     #[test]
     fn the_reference_itself_is_perfect() {
-        for t in [2700.0, 4500.0, 6500.0] {
+        // below 4000 K the reference is the black body, above 5000 K daylight; each made
+        // at the CCT of the 5 nm sums (2700.03 K for a 2700 K black body)
+        for t in [2700.0, 3500.0] {
             let f = fidelity(&planckian_spd(t)).unwrap();
-            if t < 4000.0 {
-                // the reference is made at the CCT of the 5 nm sums, 2700.03 K
-                assert!(
-                    (f.rf - 100.0).abs() < 1e-3 && (f.rg.unwrap() - 100.0).abs() < 1e-3,
-                    "{f:?}"
-                );
-            }
-            // 4500 K: the reference is a blend, the black body is not; still near 100
-            assert!(f.rf > 97.0, "{t}: {f:?}");
+            assert!(
+                (f.rf - 100.0).abs() < 1e-3 && (f.rg.unwrap() - 100.0).abs() < 1e-3,
+                "{t}: {f:?}"
+            );
         }
-        let d = fidelity(&daylight_spd(6500.0).unwrap()).unwrap();
-        assert!((d.rf - 100.0).abs() < 1e-2, "{d:?}");
+        for t in [5500.0, 6500.0] {
+            let d = fidelity(&daylight_spd(t).unwrap()).unwrap();
+            assert!((d.rf - 100.0).abs() < 1e-2, "{t}: {d:?}");
+        }
         assert!(fidelity(&Spd1nm::from_fn(|_| 0.0)).is_none());
     }
 }

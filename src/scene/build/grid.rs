@@ -271,6 +271,23 @@ mod tests {
     }
 
     #[test]
+    fn a_narrow_red_line_is_improved_but_not_within_2_k() {
+        // 12 nm FWHM at 631 nm (a KSF-like red): placement helps, 64 bins are too few
+        let f = bands(&[(455.0, 20.0, 0.5), (535.0, 60.0, 0.3), (631.0, 12.0, 0.9)]);
+        let u = error_of(&f, GridPlacement::Uniform);
+        let c = error_of(&f, GridPlacement::Colour);
+        let (du, dc) = (u.dcct_k.unwrap(), c.dcct_k.unwrap());
+        println!(
+            "narrow red: uniform dxy {:.1e} {:.1e} dCCT {du:.2} K; colour dxy {:.1e} {:.1e} dCCT {dc:.2} K",
+            u.dxy[0], u.dxy[1], c.dxy[0], c.dxy[1]
+        );
+        assert!(
+            dc.abs() < du.abs() && c.dxy[0].abs() < u.dxy[0].abs(),
+            "{u:?} {c:?}"
+        );
+    }
+
+    #[test]
     fn colour_edges_span_the_grid_and_narrow_at_the_die() {
         let f = bands(&[(455.0, 20.0, 1.0), (565.0, 110.0, 0.75)]);
         let e = colour_edges(400.0, 780.0, 64, std::slice::from_ref(&f));

@@ -1,0 +1,67 @@
+//! `fluoray colour SPECTRUM.csv`: the colour of a tabulated spectrum, no scene needed; bad
+//! files are refused with exit code 2, naming the file and the reason.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn colour(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fluoray"))
+        .arg("colour")
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn d65_and_a_as_published() {
+    let (code, out, err) = colour(&["src/colour/data/cie_d65_1nm.csv", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f = |k: &str| v[k].as_f64().unwrap();
+    // CIE 15: D65 at (0.3127, 0.3290), CCT 6504 K; its own reference renders it perfectly
+    assert!((v["xy"][0].as_f64().unwrap() - 0.3127).abs() < 1e-4, "{v}");
+    assert!((v["xy"][1].as_f64().unwrap() - 0.3290).abs() < 1e-4, "{v}");
+    assert!((f("cct_k") - 6504.0).abs() < 2.0, "{v}");
+    assert!(f("ra") > 99.5 && f("r9") > 99.0 && f("rf") > 99.9, "{v}");
+    assert!((f("rg") - 100.0).abs() < 0.1, "{v}");
+    assert_eq!(v["ansi_bin_k"], 6500);
+    let (code, out, err) = colour(&["src/colour/data/cie_a_1nm.csv"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("CCT_K     = 2855.6") && out.contains("ANSI_bin  = 2700 K"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bad_spectra_are_refused_naming_file_and_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| -> PathBuf {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let cases = [
+        (
+            write("text.csv", "nm,value\n400,1\n500,x\n"),
+            "expected a number",
+        ),
+        (write("neg.csv", "400,1\n500,-1\n"), ">= 0"),
+        (write("down.csv", "500,1\n400,1\n"), "ascending"),
+        (write("ir.csv", "900,1\n1000,1\n"), "no power between"),
+        (dir.path().join("missing.csv"), "missing.csv"),
+    ];
+    for (path, reason) in cases {
+        let (code, out, err) = colour(&[path.to_str().unwrap()]);
+        let name = path.file_name().unwrap().to_str().unwrap();
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(name) && err.contains(reason), "{name}: {err}");
+        assert!(out.is_empty(), "{name}: {out}");
+    }
+}
