@@ -65,3 +65,65 @@ fn bad_spectra_are_refused_naming_file_and_reason() {
         assert!(out.is_empty(), "{name}: {out}");
     }
 }
+
+/// `fluoray run` on the bundled LED with `--set grid.placement=<placement>`.
+fn led_summary(placement: &str) -> serde_json::Value {
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fluoray"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "run",
+            "configs/led_white.toml",
+            "--photons",
+            "2000",
+            "--set",
+        ])
+        .arg(format!("grid.placement={placement}"))
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.path().join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn the_led_summary_has_colour_quality_and_the_binning_error_both_ways() {
+    let (u, c) = (led_summary("uniform"), led_summary("colour"));
+    assert!(
+        u["grid"].get("edges").is_none(),
+        "uniform grids keep their old form"
+    );
+    assert_eq!(c["grid"]["edges"].as_array().unwrap().len(), 65);
+    for s in [&u, &c] {
+        let total = &s["colour"]["lighting"]["total"];
+        for k in ["r9", "rf", "rg"] {
+            assert!(total[k].as_f64().is_some(), "{k}: {total}");
+        }
+        assert_eq!(total["r9_r14"].as_array().unwrap().len(), 6);
+        assert!(s["colour"]["lighting"]["central"]["rf"].as_f64().is_some());
+    }
+    // the die's xy on the grid against 1 nm bins: 2.2e-4 uniform, 1.5e-5 placed
+    let dy = |s: &serde_json::Value| s["colour"]["binning"]["dxy"][1].as_f64().unwrap().abs();
+    assert!(dy(&u) > 1e-4 && dy(&c) < 2e-5, "{} {}", dy(&u), dy(&c));
+}
+
+#[test]
+fn a_bad_grid_placement_is_refused_naming_the_field() {
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fluoray"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["run", "configs/led_white.toml", "--photons", "100"])
+        .args(["--set", "grid.placement=bogus", "--out"])
+        .arg(out.path().join("o"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("grid.placement") && err.contains("uniform"),
+        "{err}"
+    );
+    assert!(!out.path().join("o").exists());
+}
