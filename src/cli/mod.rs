@@ -4,6 +4,7 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 pub mod bench;
+pub mod colour;
 pub mod flags;
 pub mod merge;
 pub mod mie;
@@ -51,6 +52,8 @@ pub enum Command {
     Mie(mie::MieArgs),
     /// Size a run to target precision: a pilot, then the photons and shards to submit.
     Plan(plan::PlanArgs),
+    /// Colour of a tabulated spectrum: xy, u'v', CCT, Duv, Ra, R9, Rf, Rg, lm/W, ANSI bin.
+    Colour(colour::ColourArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -74,6 +77,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Optimise(a) => optimise::optimise(&a),
         Command::Mie(a) => mie::run(&a),
         Command::Plan(a) => plan::plan(&a),
+        Command::Colour(a) => colour::run(&a),
     };
     match res {
         Ok(()) => 0,
