@@ -116,23 +116,39 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
         if mono || m.grey {
             return;
         }
-        // s_k <- s_k (mu_k / mu_bar)^[collided] exp(-(mu_k - mu_bar) step), renormalised
-        let sum = attenuate(row, &m.mu_t_per_mm, mu_bar, step, collided);
-        let w = batch.weight[i];
-        if sum > 0.0 {
-            let inv = 1.0 / sum;
-            for s in row.iter_mut() {
-                *s *= inv;
-            }
+        reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, step, collided, ledger);
+    }
+}
+
+/// Polychromatic packet `i` after a flight of `step` mm sampled with `mu_bar`: every bin is
+/// reweighted exactly, s_k <- s_k (mu_k / mu_bar)^[collided] exp(-(mu_k - mu_bar) step),
+/// renormalised; the net weight change is booked as reweighting.
+fn reweight_spectrum(
+    batch: &mut PhotonBatch,
+    i: usize,
+    mu_t_per_mm: &[f64],
+    mu_bar: f64,
+    step: f64,
+    collided: bool,
+    ledger: &mut BatchLedger,
+) {
+    let nb = batch.bins;
+    let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
+    let sum = attenuate(row, mu_t_per_mm, mu_bar, step, collided);
+    let w = batch.weight[i];
+    if sum > 0.0 {
+        let inv = 1.0 / sum;
+        for s in row.iter_mut() {
+            *s *= inv;
         }
-        if sum >= 1.0 {
-            ledger[LedgerTerm::ReweightGained] += w * (sum - 1.0);
-        } else {
-            ledger[LedgerTerm::ReweightLost] += w * (1.0 - sum);
-        }
-        batch.weight[i] = w * sum;
-        if sum <= 0.0 {
-            batch.fate[i] = Fate::Dead;
-        }
+    }
+    if sum >= 1.0 {
+        ledger[LedgerTerm::ReweightGained] += w * (sum - 1.0);
+    } else {
+        ledger[LedgerTerm::ReweightLost] += w * (1.0 - sum);
+    }
+    batch.weight[i] = w * sum;
+    if sum <= 0.0 {
+        batch.fate[i] = Fate::Dead;
     }
 }
