@@ -2,18 +2,23 @@
 //! stream f(seed, i), so its whole history, and so the tally, does not depend on the
 //! engine, the batch size, the thread count or the sharding (docs/model.md, random numbers).
 
-use rand_core::{RngCore, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
-
-/// One photon's random stream (xoshiro256++ seeded by splitmix64 of the (seed, photon) pair).
+/// One photon's random stream: xoshiro256++ (Blackman and Vigna 2018, the reference
+/// xoshiro256plusplus.c) seeded with four splitmix64 outputs from splitmix64 of the
+/// (seed, photon) pair. The state is held here rather than in `rand_xoshiro` so seeding is
+/// four inline finalisers instead of a byte-buffer round trip; the stream is bit for bit
+/// that of `rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64` (tested below).
 #[derive(Clone, Debug)]
 pub struct BatchRng {
-    inner: Xoshiro256PlusPlus,
+    s: [u64; 4],
 }
 
+/// splitmix64's increment (the golden ratio in 64 bits).
+const SPLITMIX_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
 /// splitmix64 finaliser (Steele, Lea and Flood 2014): decorrelates nearby seeds.
+#[inline(always)]
 fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(SPLITMIX_GAMMA);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -25,8 +30,21 @@ impl BatchRng {
     pub fn for_photon(seed: u64, photon: u64) -> Self {
         let mixed =
             splitmix64(splitmix64(seed) ^ splitmix64(photon.wrapping_add(0x5851_F42D_4C95_7F2D)));
+        Self::from_splitmix(mixed)
+    }
+
+    /// The state as the first four outputs of a splitmix64 generator started at `x`
+    /// (splitmix64's own seeding of xoshiro; the outputs are distinct, so never all zero).
+    #[inline(always)]
+    fn from_splitmix(x: u64) -> Self {
+        let g = SPLITMIX_GAMMA;
         Self {
-            inner: Xoshiro256PlusPlus::seed_from_u64(mixed),
+            s: [
+                splitmix64(x),
+                splitmix64(x.wrapping_add(g)),
+                splitmix64(x.wrapping_add(g.wrapping_mul(2))),
+                splitmix64(x.wrapping_add(g.wrapping_mul(3))),
+            ],
         }
     }
 
@@ -38,7 +56,7 @@ impl BatchRng {
     /// Uniform in [0, 1) with 53 random bits.
     #[inline(always)]
     pub fn uniform(&mut self) -> f64 {
-        (self.inner.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Uniform in (0, 1]: safe for `-ln(u)`.
@@ -47,10 +65,19 @@ impl BatchRng {
         1.0 - self.uniform()
     }
 
-    /// Raw 64 random bits.
+    /// Raw 64 random bits: one xoshiro256++ step.
     #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
-        self.inner.next_u64()
+        let s = &mut self.s;
+        let out = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        out
     }
 }
 
@@ -66,6 +93,21 @@ mod tests {
         let (x, y, z) = (a.next_u64(), b.next_u64(), c.next_u64());
         assert_ne!(x, y);
         assert_eq!(x, z);
+    }
+
+    #[test]
+    fn stream_is_rand_xoshiro_seeded_by_splitmix() {
+        use rand_core::{RngCore, SeedableRng};
+        for (seed, photon) in [(0, 0), (1, 0), (7, 12345), (u64::MAX, 3), (42, u64::MAX)] {
+            let mixed = splitmix64(
+                splitmix64(seed) ^ splitmix64(u64::wrapping_add(photon, 0x5851_F42D_4C95_7F2D)),
+            );
+            let mut want = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(mixed);
+            let mut got = BatchRng::for_photon(seed, photon);
+            for _ in 0..1000 {
+                assert_eq!(got.next_u64(), want.next_u64());
+            }
+        }
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub enum Planar {
 }
 
 impl Planar {
+    #[inline]
     pub fn z(&self) -> f64 {
         match *self {
             Planar::Rectangle { centre, .. } | Planar::Disc { centre, .. } => centre.z,
@@ -18,6 +19,7 @@ impl Planar {
     }
 
     /// Distance along the ray to the surface, if it is hit ahead.
+    #[inline]
     pub fn hit(&self, p: DVec3, d: DVec3) -> Option<f64> {
         if d.z == 0.0 {
             return None;

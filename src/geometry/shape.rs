@@ -48,6 +48,7 @@ pub struct FaceHit {
     pub normal: DVec3,
 }
 
+#[inline(always)]
 fn z_face(dz: f64) -> (Face, DVec3) {
     if dz > 0.0 {
         (Face::Top, DVec3::Z)
@@ -58,6 +59,7 @@ fn z_face(dz: f64) -> (Face, DVec3) {
 
 /// Parametric interval of a ray inside `lo <= p + t d <= hi` along one axis, with the
 /// faces at either end (entering, leaving). `None` if parallel and outside.
+#[inline(always)]
 fn axis_interval(p: f64, d: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
     if d == 0.0 {
         return (p >= lo && p <= hi).then_some((f64::NEG_INFINITY, f64::INFINITY));
@@ -67,6 +69,7 @@ fn axis_interval(p: f64, d: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
 }
 
 impl Shape {
+    #[inline(always)]
     pub fn z_range(&self) -> (f64, f64) {
         match *self {
             Shape::Box { min, max } => (min.z, max.z),
@@ -112,6 +115,7 @@ impl Shape {
 
     /// Where a ray from inside leaves. Never negative: a point that rounding put just
     /// outside leaves at t = 0.
+    #[inline]
     pub fn exit(&self, p: DVec3, d: DVec3) -> FaceHit {
         let (z0, z1) = self.z_range();
         let (face, normal) = z_face(d.z);
@@ -184,6 +188,7 @@ impl Shape {
     }
 
     /// Where a ray from outside enters, if it does.
+    #[inline]
     pub fn entry(&self, p: DVec3, d: DVec3) -> Option<FaceHit> {
         let (z0, z1) = self.z_range();
         let (mut near, mut far) = axis_interval(p.z, d.z, z0, z1)?;

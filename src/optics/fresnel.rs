@@ -11,6 +11,7 @@
 ///
 /// with `cos_t` from Snell's law `n1 sin_i = n2 sin_t`. Beyond the critical angle (including
 /// exactly at it) both are 1: total internal reflection. Matched indices reflect nothing.
+#[inline]
 pub fn fresnel_sp(cos_i: f64, n1: f64, n2: f64) -> (f64, f64) {
     debug_assert!(
         n1 > 0.0 && n2 > 0.0,

@@ -12,6 +12,7 @@ use crate::tally::LedgerTerm;
 use glam::DVec3;
 
 /// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
+#[inline]
 pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hit) {
     if region != WORLD {
         let body = region - 1;
