@@ -4,7 +4,6 @@
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
 use super::roulette::after_event;
-use super::transport::hop;
 use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
 use crate::geometry::Face;
@@ -48,16 +47,12 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
     if !survived {
         return;
     }
-    let ledger = &mut exits.ledgers[batch.photon[i] as usize];
-    after_event(batch, i, &scene.run, ledger);
-    // a flight through a clear medium draws nothing: take it now, and leave the scene at
-    // once if nothing is ahead (the same steps in the same order, one pass instead of three)
-    if batch.fate[i] == Fate::Propagating && scene.media[batch.region[i] as usize].clear {
-        hop(batch, i, scene, ledger);
-        if batch.hit[i] == Hit::Escape {
-            escape(batch, i, scene, exits);
-        }
-    }
+    after_event(
+        batch,
+        i,
+        &scene.run,
+        &mut exits.ledgers[batch.photon[i] as usize],
+    );
 }
 
 /// Nothing ahead: the packet leaves the scene, recorded as an escape.
