@@ -1,5 +1,6 @@
 //! Per-photon random streams: on every validation case the scalar and pipeline engines give
-//! one tally, bit for bit, at a cheap photon count (two batch sizes, two thread counts).
+//! one tally, bit for bit, at a cheap photon count (two batch sizes, two thread counts),
+//! under either free flight (`run.flight`).
 
 mod common;
 use fluoray::engine::{trace, Engine, TraceOptions};
@@ -15,12 +16,16 @@ fn both_engines_give_one_digest_on_every_validation_case() {
         .collect();
     cases.sort();
     assert!(cases.len() >= 10, "{} cases", cases.len());
-    for case in &cases {
+    for (case, flight) in cases
+        .iter()
+        .flat_map(|c| ["exact", "spectral_tracking"].map(|f| (c, f)))
+    {
         let mut digests = Vec::new();
         for batch_size in [256, 1024] {
             let ov = vec![
                 "run.photons=3000".to_string(),
                 format!("run.batch_size={batch_size}"),
+                format!("run.flight={flight}"),
             ];
             let scene = load_scene(case, &ov).unwrap_or_else(|e| panic!("{}: {e}", case.display()));
             for (engine, threads) in [(Engine::Pipeline, 2), (Engine::Scalar, 1)] {
@@ -31,7 +36,7 @@ fn both_engines_give_one_digest_on_every_validation_case() {
         }
         assert!(
             digests.iter().all(|d| *d == digests[0]),
-            "{}: {digests:?}",
+            "{} ({flight}): {digests:?}",
             case.display()
         );
     }

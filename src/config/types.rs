@@ -58,6 +58,9 @@ pub struct RunConfig {
     /// Photons per batch (fixed: it is part of what makes a run reproducible).
     #[serde(default = "default_batch_size")]
     pub batch_size: u32,
+    /// How polychromatic packets sample their free flights.
+    #[serde(default)]
+    pub flight: Flight,
 }
 
 fn default_photons() -> u64 {
@@ -89,6 +92,7 @@ impl Default for RunConfig {
             roulette_weight: default_roulette_weight(),
             roulette_survival: default_roulette_survival(),
             batch_size: default_batch_size(),
+            flight: Flight::default(),
         }
     }
 }
@@ -102,6 +106,18 @@ pub enum Estimator {
     Polychromatic,
     /// Each photon carries one bin.
     Monochromatic,
+}
+
+/// Free-flight sampling of polychromatic packets (docs/model.md, "Spectral tracking"); the
+/// monochromatic estimator's one-bin flights are the same under both.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Flight {
+    /// Distance from the packet's mean extinction, every bin reweighted by its exponential.
+    #[default]
+    Exact,
+    /// Distance from the medium's majorant, null collisions, bins reweighted by ratios.
+    SpectralTracking,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

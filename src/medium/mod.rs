@@ -25,6 +25,10 @@ pub struct Medium {
     /// b_k E_k: power re-emitted per unit power collided in bin k (E_k the yield matrix's
     /// energy row sum; zero without fluorescence).
     pub reemitted_albedo: Vec<f64>,
+    /// The largest mu_t over the bins, 1/mm: the majorant of spectral tracking.
+    pub mu_majorant_per_mm: f64,
+    /// mu_maj - mu_t per bin, 1/mm (>= 0): the null-collision coefficient.
+    pub mu_null_per_mm: Vec<f64>,
     /// mu_t is the same in every bin: free-flight reweighting is the identity.
     pub grey: bool,
     /// No extinction at all: photons fly straight to the next boundary.
@@ -40,6 +44,8 @@ impl Medium {
         Self {
             refractive_index,
             mu_t_per_mm: vec![0.0; bins],
+            mu_majorant_per_mm: 0.0,
+            mu_null_per_mm: vec![0.0; bins],
             scatter_albedo: vec![0.0; bins],
             phosphor_albedo: vec![0.0; bins],
             binder_albedo: vec![0.0; bins],
@@ -70,6 +76,10 @@ impl Medium {
                 m.phosphor_albedo[k] = mu_a_phosphor[k] / mu_t;
                 m.binder_albedo[k] = mu_a_binder[k] / mu_t;
             }
+        }
+        m.mu_majorant_per_mm = m.mu_t_per_mm.iter().fold(0.0, |a: f64, &v| a.max(v));
+        for (n, &v) in m.mu_null_per_mm.iter_mut().zip(&m.mu_t_per_mm) {
+            *n = m.mu_majorant_per_mm - v;
         }
         let first = m.mu_t_per_mm[0];
         m.grey = m

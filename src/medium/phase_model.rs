@@ -13,6 +13,7 @@ use super::phase_hg::HenyeyGreenstein;
 use crate::geometry::frame::rotate_to;
 use crate::mie::PhaseTableSet;
 use crate::rng::BatchRng;
+use crate::spectrum::kernels::{find_cumulative, scale, scale_sum, sum_dot};
 use glam::DVec3;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -90,41 +91,24 @@ impl PhaseModel {
     }
 }
 
-/// The bin k with sum_{j<k} q_j <= u sum q < sum_{j<=k} q_j (the last non-zero bin if
-/// rounding leaves u at the top).
+/// The bin k with sum_{j<k} q_j <= u < sum_{j<=k} q_j of a row normalised to 1 (so u is
+/// not rescaled by a re-sum; the last non-zero bin if rounding leaves u at the top).
 #[inline]
 fn pick_bin(row: &[f64], u: f64) -> usize {
-    let target = u * row.iter().sum::<f64>();
-    let mut acc = 0.0;
-    for (j, q) in row.iter().enumerate() {
-        acc += q;
-        if target < acc {
-            return j;
-        }
-    }
-    row.iter().rposition(|&q| q > 0.0).unwrap_or(0)
+    find_cumulative(row, u).unwrap_or_else(|| row.iter().rposition(|&q| q > 0.0).unwrap_or(0))
 }
 
 /// q_j <- q_j p_j / sum_k q_k p_k, renormalised; returns the sum before renormalising
 /// (relative to the sum of q, which is 1 for a normalised row).
 #[inline]
 fn reweight(row: &mut [f64], pdf: &[f64]) -> f64 {
-    let total: f64 = row.iter().sum();
-    let mix: f64 = pdf.iter().zip(row.iter()).map(|(p, q)| p * q).sum();
+    let (total, mix) = sum_dot(row, pdf);
     if mix.is_nan() || mix <= 0.0 || total.is_nan() || total <= 0.0 {
         return 1.0;
     }
-    let inv_mix = 1.0 / mix;
-    let mut sum = 0.0;
-    for (q, p) in row.iter_mut().zip(pdf) {
-        *q *= p * inv_mix;
-        sum += *q;
-    }
+    let sum = scale_sum(row, pdf, 1.0 / mix);
     if sum > 0.0 {
-        let inv = 1.0 / sum;
-        for q in row.iter_mut() {
-            *q *= inv;
-        }
+        scale(row, 1.0 / sum);
     }
     sum / total
 }

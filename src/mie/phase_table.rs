@@ -66,7 +66,10 @@ pub struct PhaseTableSet {
     guide: Vec<u32>,
 }
 
-const GUIDE: usize = 256;
+// 2048 entries: the LED's tables have ~1500 nodes, most of them at the ripple step over the
+// low, flat back lobe, where 256 entries left ~10 nodes per entry to bisect (a few
+// mispredicted branches per scatter); with 2048 it is one or two.
+const GUIDE: usize = 2048;
 
 impl PhaseTableSet {
     /// Tables from phase-function values (any positive scale) at the ascending cosines `cos`,

@@ -58,6 +58,10 @@ pub fn scene_hash(scene: &Scene) -> String {
     }
     h.text(&layout_text(scene));
     h.text(&format!("{:?}", scene.run.estimator));
+    // only named when not the default, so the hashes of existing runs stay as they were
+    if scene.run.flight != crate::config::Flight::Exact {
+        h.text(&format!("{:?}", scene.run.flight));
+    }
     format!("{:016x}", h.0.finish())
 }
 

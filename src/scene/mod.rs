@@ -27,7 +27,7 @@ pub use source::{Source, SourceShape};
 pub use surface::OpaqueSurface;
 
 use crate::colour::BinnedCmf;
-use crate::config::Estimator;
+use crate::config::{Estimator, Flight};
 use crate::geometry::{Face, Shape};
 use crate::medium::Medium;
 use crate::spectrum::SpectralGrid;
@@ -44,6 +44,7 @@ pub struct RunSettings {
     pub roulette_weight: f64,
     pub roulette_survival: f64,
     pub batch_size: u32,
+    pub flight: Flight,
 }
 
 /// A z-aligned body filled with one medium; its region is its index + 1.

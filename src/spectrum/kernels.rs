@@ -220,6 +220,144 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     dot_lanes(a, b)
 }
 
+#[inline(always)]
+fn lanes_mut(x: &mut [f64]) -> &mut [f64; LANES] {
+    x.try_into().expect("chunks_exact_mut gives LANES values")
+}
+
+#[inline(always)]
+fn scale_sum_lanes(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    let n = s.len();
+    let a = &a[..n];
+    let full = n - n % LANES;
+    let (sh, st) = s.split_at_mut(full);
+    let mut acc = [0.0; LANES];
+    for (vs, va) in sh.chunks_exact_mut(LANES).zip(a.chunks_exact(LANES)) {
+        let (vs, va) = (lanes_mut(vs), lanes(va));
+        for l in 0..LANES {
+            vs[l] *= va[l] * f;
+            acc[l] += vs[l];
+        }
+    }
+    let mut tail = 0.0;
+    for (v, &x) in st.iter_mut().zip(&a[full..]) {
+        *v *= x * f;
+        tail += *v;
+    }
+    reduce(acc, tail)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn scale_sum_avx2(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    scale_sum_lanes(s, a, f)
+}
+
+/// s_k <- s_k a_k f; returns the new sum of s (lane order, as `dot`).
+#[inline]
+pub fn scale_sum(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { scale_sum_avx2(s, a, f) };
+    }
+    scale_sum_lanes(s, a, f)
+}
+
+#[inline(always)]
+fn scale_const_lanes(s: &mut [f64], f: f64) {
+    for x in s.iter_mut() {
+        *x *= f;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn scale_const_avx2(s: &mut [f64], f: f64) {
+    scale_const_lanes(s, f)
+}
+
+/// s_k <- s_k f.
+#[inline]
+pub fn scale(s: &mut [f64], f: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { scale_const_avx2(s, f) };
+    }
+    scale_const_lanes(s, f)
+}
+
+#[inline(always)]
+fn sum_dot_lanes(s: &[f64], a: &[f64]) -> (f64, f64) {
+    let n = s.len();
+    let a = &a[..n];
+    let full = n - n % LANES;
+    let (mut xs, mut xa) = ([0.0; LANES], [0.0; LANES]);
+    for (vs, va) in s.chunks_exact(LANES).zip(a.chunks_exact(LANES)) {
+        let (vs, va) = (lanes(vs), lanes(va));
+        for l in 0..LANES {
+            xs[l] += vs[l];
+            xa[l] += vs[l] * va[l];
+        }
+    }
+    let (mut ts, mut ta) = (0.0, 0.0);
+    for k in full..n {
+        ts += s[k];
+        ta += s[k] * a[k];
+    }
+    (reduce(xs, ts), reduce(xa, ta))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sum_dot_avx2(s: &[f64], a: &[f64]) -> (f64, f64) {
+    sum_dot_lanes(s, a)
+}
+
+/// (sum of s, s . a) in one pass, in lane order.
+#[inline]
+pub fn sum_dot(s: &[f64], a: &[f64]) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { sum_dot_avx2(s, a) };
+    }
+    sum_dot_lanes(s, a)
+}
+
+/// The first k with `target` < q_0 + ... + q_k and q_k > 0: the sum runs over chunks of
+/// LANES values (each summed as a tree, independent of the others), then serially inside
+/// the chunk that crosses `target`, so a 64-bin row costs 8 dependent adds, not 64. `None`
+/// if rounding leaves `target` at or above the total.
+#[inline]
+pub fn find_cumulative(q: &[f64], target: f64) -> Option<usize> {
+    let mut acc = 0.0;
+    for (c, chunk) in q.chunks(LANES).enumerate() {
+        let cs = if let Ok(v) = <&[f64; LANES]>::try_from(chunk) {
+            ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]))
+        } else {
+            chunk.iter().sum()
+        };
+        if target < acc + cs {
+            let mut a = acc;
+            for (j, &v) in chunk.iter().enumerate() {
+                a += v;
+                if target < a && v > 0.0 {
+                    return Some(c * LANES + j);
+                }
+            }
+            // the serial sum fell short of the tree sum by rounding: the chunk's last
+            // non-zero bin holds the rest
+            if let Some(j) = chunk.iter().rposition(|&v| v > 0.0) {
+                return Some(c * LANES + j);
+            }
+        }
+        acc += cs;
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,6 +428,75 @@ mod tests {
         // the data tell summation orders apart: a plain serial sum rounds differently
         assert!(serial_differs > 20, "{serial_differs}");
     }
+
+    #[test]
+    fn row_kernels_agree_with_plain_loops_and_across_instruction_sets() {
+        let mut rng = crate::rng::BatchRng::from_seed(5);
+        for n in [0, 1, 7, 8, 9, 64, 67] {
+            let s: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let a: Vec<f64> = (0..n).map(|_| 2.0 * rng.uniform()).collect();
+            let (total, mix) = sum_dot(&s, &a);
+            assert_eq!((total, mix), sum_dot_lanes(&s, &a), "n = {n}");
+            assert_eq!(mix.to_bits(), dot(&s, &a).to_bits(), "lane order, n = {n}");
+            assert!((total - s.iter().sum::<f64>()).abs() < 1e-13);
+            let (mut x, mut y) = (s.clone(), s.clone());
+            let sum = scale_sum(&mut x, &a, 0.7);
+            assert_eq!(sum, scale_sum_lanes(&mut y, &a, 0.7));
+            assert_eq!(x, y, "bit-identical on every path");
+            for k in 0..n {
+                assert_eq!(x[k], s[k] * (a[k] * 0.7), "same product as scale_by");
+            }
+            assert!((sum - x.iter().sum::<f64>()).abs() < 1e-13);
+            scale(&mut x, 3.0);
+            scale_const_lanes(&mut y, 3.0);
+            assert_eq!(x, y);
+        }
+    }
+
+    #[test]
+    fn cumulative_search_finds_the_serial_scan_bin() {
+        // away from a boundary (where summation order may round either way) the chunked
+        // search picks the bin the plain serial scan picks, and never a zero bin
+        let mut rng = crate::rng::BatchRng::from_seed(6);
+        for n in [1, 5, 8, 13, 64, 70] {
+            for _ in 0..200 {
+                let mut q: Vec<f64> = (0..n)
+                    .map(|_| {
+                        if rng.uniform() < 0.3 {
+                            0.0
+                        } else {
+                            rng.uniform()
+                        }
+                    })
+                    .collect();
+                let total: f64 = q.iter().sum();
+                if total == 0.0 {
+                    continue;
+                }
+                q.iter_mut().for_each(|v| *v /= total);
+                let u = rng.uniform();
+                let mut acc = 0.0;
+                let mut serial = None;
+                let mut near = false;
+                for (j, &v) in q.iter().enumerate() {
+                    acc += v;
+                    near |= (acc - u).abs() < 1e-12;
+                    if serial.is_none() && u < acc {
+                        serial = Some(j);
+                    }
+                }
+                let got = find_cumulative(&q, u);
+                if let Some(j) = got {
+                    assert!(q[j] > 0.0, "picked a zero bin");
+                }
+                if !near {
+                    assert_eq!(got, serial, "n = {n}, u = {u}");
+                }
+            }
+        }
+        assert_eq!(find_cumulative(&[0.0, 0.5, 0.5], 1.0), None);
+        assert_eq!(find_cumulative(&[0.0, 0.5, 0.5], 0.0), Some(1));
+    }
 }
 
 /// Free-flight reweighting of a packet (docs/model.md, "Free flight and the polychromatic reweighting"), in place:
@@ -330,7 +537,16 @@ fn attenuate_lanes(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: 
         for l in 0..LANES {
             x[l] = -(vm[l] - mu_bar) * step;
         }
-        let e = exp_lanes(x);
+        // near-grey extinction gives small exponents: the short series when all 8 allow it
+        let mut long = false;
+        for v in x {
+            long |= !(v.abs() <= SHORT_EXP_MAX);
+        }
+        let e = if long {
+            exp_lanes(x)
+        } else {
+            exp_short_lanes(x)
+        };
         for l in 0..LANES {
             vs[l] *= e[l] * (vm[l] * mul + add);
             acc[l] += vs[l];
@@ -383,6 +599,30 @@ fn exp_scalar(x: f64) -> f64 {
     p * f64::from_bits(ni.wrapping_add(1023) << 52)
 }
 
+// For |x| <= 1/8 the Taylor series to x^10 needs no range reduction: its truncation error
+// is below (1/8)^11 / 11! e^(1/8) = 3.3e-18 relative, so the result is within 2 ulp
+// (4.5e-16 relative, tested against libm) like the full `exp_scalar`, but with 10 instead of
+// 13 Horner steps and no reduction or exponent assembly.
+const SHORT_EXP_MAX: f64 = 0.125;
+
+#[inline(always)]
+fn exp_short(x: f64) -> f64 {
+    let mut p = INV_FACT[10];
+    for c in INV_FACT[..10].iter().rev() {
+        p = p * x + c;
+    }
+    p
+}
+
+#[inline(always)]
+fn exp_short_lanes(x: [f64; LANES]) -> [f64; LANES] {
+    let mut out = [0.0; LANES];
+    for l in 0..LANES {
+        out[l] = exp_short(x[l]);
+    }
+    out
+}
+
 #[inline(always)]
 fn exp_lanes(x: [f64; LANES]) -> [f64; LANES] {
     let mut out = [0.0; LANES];
@@ -410,19 +650,39 @@ mod exp_tests {
     }
 
     #[test]
+    fn short_exp_is_within_two_ulp_of_libm_on_its_range() {
+        let mut rng = crate::rng::BatchRng::from_seed(10);
+        let mut worst = 0.0f64;
+        for i in 0..400_000 {
+            let x = match i {
+                0 => SHORT_EXP_MAX,
+                1 => -SHORT_EXP_MAX,
+                2 => 0.0,
+                _ => (2.0 * rng.uniform() - 1.0) * SHORT_EXP_MAX,
+            };
+            let (a, b) = (exp_short(x), x.exp());
+            worst = worst.max(((a - b) / b).abs());
+        }
+        println!("short exp: max relative error {worst:e} over [-1/8, 1/8]");
+        assert!(worst < 4.5e-16, "{worst:e}");
+    }
+
+    #[test]
     fn attenuation_matches_the_plain_loop_on_every_path() {
         let mu: Vec<f64> = (0..67).map(|k| 2.0 + (k as f64 * 0.3).sin()).collect();
-        for collided in [false, true] {
+        // step 0.37: exponents up to 0.7 (full exp); step 0.01: all below 1/8 (short one);
+        // step 0.1: chunks of either
+        for (collided, step) in [(false, 0.37), (true, 0.37), (false, 0.01), (true, 0.1)] {
             let mut a: Vec<f64> = (0..67).map(|k| 1.0 / (1.0 + k as f64)).collect();
             let mut b = a.clone();
             let mut c = a.clone();
-            let s1 = attenuate(&mut a, &mu, 2.1, 0.37, collided);
-            let s2 = attenuate_lanes(&mut c, &mu, 2.1, 0.37, collided);
+            let s1 = attenuate(&mut a, &mu, 2.1, step, collided);
+            let s2 = attenuate_lanes(&mut c, &mu, 2.1, step, collided);
             assert_eq!(s1, s2, "bit-identical on every path");
             assert_eq!(a, c);
             let mut s3 = 0.0;
             for (v, &m) in b.iter_mut().zip(&mu) {
-                *v *= (-(m - 2.1) * 0.37f64).exp() * if collided { m / 2.1 } else { 1.0 };
+                *v *= (-(m - 2.1) * step).exp() * if collided { m / 2.1 } else { 1.0 };
                 s3 += *v;
             }
             assert!(((s1 - s3) / s3).abs() < 1e-14);

@@ -84,6 +84,9 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             batch.hit[i] = hit;
             return;
         }
+        if super::spectral_flight::applies(scene, m, dist) {
+            return super::spectral_flight::track(batch, i, m, dist, hit, ledger);
+        }
         let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
         let mu_bar = if mono {
             m.mu_t_per_mm[batch.bin[i] as usize]

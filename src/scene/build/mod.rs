@@ -160,5 +160,6 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
         roulette_weight: r.roulette_weight,
         roulette_survival: r.roulette_survival,
         batch_size: r.batch_size,
+        flight: r.flight,
     })
 }
