@@ -3,10 +3,12 @@
 //! x86-64 and for AVX2, and chosen at run time; without FMA contraction (Rust never fuses
 //! on its own) both give bit-identical results, so tallies do not depend on the machine.
 
-const LANES: usize = 8;
+pub use super::attenuate::attenuate;
+
+pub(super) const LANES: usize = 8;
 
 #[inline(always)]
-fn lanes(x: &[f64]) -> &[f64; LANES] {
+pub(super) fn lanes(x: &[f64]) -> &[f64; LANES] {
     x.try_into().expect("chunks_exact gives LANES values")
 }
 
@@ -40,7 +42,7 @@ fn dot3_lanes(s: &[f64], a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64, f64) {
 }
 
 #[inline(always)]
-fn reduce(x: [f64; LANES], tail: f64) -> f64 {
+pub(super) fn reduce(x: [f64; LANES], tail: f64) -> f64 {
     (((x[0] + x[4]) + (x[1] + x[5])) + ((x[2] + x[6]) + (x[3] + x[7]))) + tail
 }
 
@@ -102,7 +104,7 @@ fn dot3_avx2(s: &[f64], a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64, f64) {
 }
 
 #[cfg(target_arch = "x86_64")]
-fn has_avx2() -> bool {
+pub(super) fn has_avx2() -> bool {
     static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     // FLUORAY_SIMD=baseline forces the baseline path (to measure what AVX2 buys)
     *AVX2.get_or_init(|| {
@@ -220,6 +222,144 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     dot_lanes(a, b)
 }
 
+#[inline(always)]
+fn lanes_mut(x: &mut [f64]) -> &mut [f64; LANES] {
+    x.try_into().expect("chunks_exact_mut gives LANES values")
+}
+
+#[inline(always)]
+fn scale_sum_lanes(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    let n = s.len();
+    let a = &a[..n];
+    let full = n - n % LANES;
+    let (sh, st) = s.split_at_mut(full);
+    let mut acc = [0.0; LANES];
+    for (vs, va) in sh.chunks_exact_mut(LANES).zip(a.chunks_exact(LANES)) {
+        let (vs, va) = (lanes_mut(vs), lanes(va));
+        for l in 0..LANES {
+            vs[l] *= va[l] * f;
+            acc[l] += vs[l];
+        }
+    }
+    let mut tail = 0.0;
+    for (v, &x) in st.iter_mut().zip(&a[full..]) {
+        *v *= x * f;
+        tail += *v;
+    }
+    reduce(acc, tail)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn scale_sum_avx2(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    scale_sum_lanes(s, a, f)
+}
+
+/// s_k <- s_k a_k f; returns the new sum of s (lane order, as `dot`).
+#[inline]
+pub fn scale_sum(s: &mut [f64], a: &[f64], f: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { scale_sum_avx2(s, a, f) };
+    }
+    scale_sum_lanes(s, a, f)
+}
+
+#[inline(always)]
+fn scale_const_lanes(s: &mut [f64], f: f64) {
+    for x in s.iter_mut() {
+        *x *= f;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn scale_const_avx2(s: &mut [f64], f: f64) {
+    scale_const_lanes(s, f)
+}
+
+/// s_k <- s_k f.
+#[inline]
+pub fn scale(s: &mut [f64], f: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { scale_const_avx2(s, f) };
+    }
+    scale_const_lanes(s, f)
+}
+
+#[inline(always)]
+fn sum_dot_lanes(s: &[f64], a: &[f64]) -> (f64, f64) {
+    let n = s.len();
+    let a = &a[..n];
+    let full = n - n % LANES;
+    let (mut xs, mut xa) = ([0.0; LANES], [0.0; LANES]);
+    for (vs, va) in s.chunks_exact(LANES).zip(a.chunks_exact(LANES)) {
+        let (vs, va) = (lanes(vs), lanes(va));
+        for l in 0..LANES {
+            xs[l] += vs[l];
+            xa[l] += vs[l] * va[l];
+        }
+    }
+    let (mut ts, mut ta) = (0.0, 0.0);
+    for k in full..n {
+        ts += s[k];
+        ta += s[k] * a[k];
+    }
+    (reduce(xs, ts), reduce(xa, ta))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sum_dot_avx2(s: &[f64], a: &[f64]) -> (f64, f64) {
+    sum_dot_lanes(s, a)
+}
+
+/// (sum of s, s . a) in one pass, in lane order.
+#[inline]
+pub fn sum_dot(s: &[f64], a: &[f64]) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU was checked for AVX2 just above.
+        return unsafe { sum_dot_avx2(s, a) };
+    }
+    sum_dot_lanes(s, a)
+}
+
+/// The first k with `target` < q_0 + ... + q_k and q_k > 0: the sum runs over chunks of
+/// LANES values (each summed as a tree, independent of the others), then serially inside
+/// the chunk that crosses `target`, so a 64-bin row costs 8 dependent adds, not 64. `None`
+/// if rounding leaves `target` at or above the total.
+#[inline]
+pub fn find_cumulative(q: &[f64], target: f64) -> Option<usize> {
+    let mut acc = 0.0;
+    for (c, chunk) in q.chunks(LANES).enumerate() {
+        let cs = if let Ok(v) = <&[f64; LANES]>::try_from(chunk) {
+            ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]))
+        } else {
+            chunk.iter().sum()
+        };
+        if target < acc + cs {
+            let mut a = acc;
+            for (j, &v) in chunk.iter().enumerate() {
+                a += v;
+                if target < a && v > 0.0 {
+                    return Some(c * LANES + j);
+                }
+            }
+            // the serial sum fell short of the tree sum by rounding: the chunk's last
+            // non-zero bin holds the rest
+            if let Some(j) = chunk.iter().rposition(|&v| v > 0.0) {
+                return Some(c * LANES + j);
+            }
+        }
+        acc += cs;
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,142 +430,73 @@ mod tests {
         // the data tell summation orders apart: a plain serial sum rounds differently
         assert!(serial_differs > 20, "{serial_differs}");
     }
-}
-
-/// Free-flight reweighting of a packet (docs/model.md, "Free flight and the polychromatic reweighting"), in place:
-/// s_k <- s_k exp(-(mu_k - mu_bar) step) (times mu_k / mu_bar at a collision); returns the
-/// new sum of s. Vectorised with the branch-free `exp_lanes`.
-#[inline]
-pub fn attenuate(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: the CPU was checked for AVX2 just above.
-        return unsafe { attenuate_avx2(s, mu, mu_bar, step, collided) };
-    }
-    attenuate_lanes(s, mu, mu_bar, step, collided)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn attenuate_avx2(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
-    attenuate_lanes(s, mu, mu_bar, step, collided)
-}
-
-#[inline(always)]
-fn attenuate_lanes(s: &mut [f64], mu: &[f64], mu_bar: f64, step: f64, collided: bool) -> f64 {
-    let n = s.len();
-    let mu = &mu[..n];
-    // the collision factor mu_k / mu_bar, or 1, without a branch per bin
-    let (mul, add) = if collided {
-        (1.0 / mu_bar, 0.0)
-    } else {
-        (0.0, 1.0)
-    };
-    let mut acc = [0.0; LANES];
-    let full = n - n % LANES;
-    let (sh, st) = s.split_at_mut(full);
-    for (vs, vm) in sh.chunks_exact_mut(LANES).zip(mu.chunks_exact(LANES)) {
-        let vm = lanes(vm);
-        let mut x = [0.0; LANES];
-        for l in 0..LANES {
-            x[l] = -(vm[l] - mu_bar) * step;
-        }
-        let e = exp_lanes(x);
-        for l in 0..LANES {
-            vs[l] *= e[l] * (vm[l] * mul + add);
-            acc[l] += vs[l];
-        }
-    }
-    let mut tail = 0.0;
-    for (v, &m) in st.iter_mut().zip(&mu[full..]) {
-        *v *= exp_scalar(-(m - mu_bar) * step) * (m * mul + add);
-        tail += *v;
-    }
-    reduce(acc, tail)
-}
-
-// exp by Cody-Waite reduction x = n ln2 + r, |r| <= ln2 / 2, and the Taylor series of e^r to
-// r^13 (truncation error below 4e-18 relative); 2^n built from the exponent bits. About
-// 1 ulp over [-708, 709]; below -708 it returns e^-708 (about 3e-308) instead of 0.
-const LOG2E: f64 = std::f64::consts::LOG2_E;
-// fdlibm's split of ln 2: a high part with 32 trailing zero bits (n * LN2_HI is exact) and the rest
-const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
-const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
-const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52: adding it rounds to an integer
-const INV_FACT: [f64; 14] = [
-    1.0,
-    1.0,
-    1.0 / 2.0,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5040.0,
-    1.0 / 40320.0,
-    1.0 / 362880.0,
-    1.0 / 3628800.0,
-    1.0 / 39916800.0,
-    1.0 / 479001600.0,
-    1.0 / 6227020800.0,
-];
-
-#[inline(always)]
-fn exp_scalar(x: f64) -> f64 {
-    let x = x.clamp(-708.0, 709.0);
-    let t = x * LOG2E + SHIFT;
-    let n = t - SHIFT;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
-    let mut p = INV_FACT[13];
-    for c in INV_FACT[..13].iter().rev() {
-        p = p * r + c;
-    }
-    let ni = t.to_bits().wrapping_sub(SHIFT.to_bits());
-    p * f64::from_bits(ni.wrapping_add(1023) << 52)
-}
-
-#[inline(always)]
-fn exp_lanes(x: [f64; LANES]) -> [f64; LANES] {
-    let mut out = [0.0; LANES];
-    for l in 0..LANES {
-        out[l] = exp_scalar(x[l]);
-    }
-    out
-}
-
-#[cfg(test)]
-mod exp_tests {
-    use super::*;
 
     #[test]
-    fn exp_is_within_two_ulp_of_libm() {
-        let mut rng = crate::rng::BatchRng::from_seed(9);
-        for _ in 0..200_000 {
-            let x = (rng.uniform() - 0.5) * 1400.0;
-            let (a, b) = (exp_scalar(x), x.exp());
-            assert!(((a - b) / b).abs() < 4.5e-16, "exp({x}) = {a} vs {b}");
-        }
-        for x in [0.0, 1.0, -1.0, 1e-300, -708.0, 709.0] {
-            assert!(((exp_scalar(x) - f64::exp(x)) / f64::exp(x)).abs() < 4.5e-16);
-        }
-    }
-
-    #[test]
-    fn attenuation_matches_the_plain_loop_on_every_path() {
-        let mu: Vec<f64> = (0..67).map(|k| 2.0 + (k as f64 * 0.3).sin()).collect();
-        for collided in [false, true] {
-            let mut a: Vec<f64> = (0..67).map(|k| 1.0 / (1.0 + k as f64)).collect();
-            let mut b = a.clone();
-            let mut c = a.clone();
-            let s1 = attenuate(&mut a, &mu, 2.1, 0.37, collided);
-            let s2 = attenuate_lanes(&mut c, &mu, 2.1, 0.37, collided);
-            assert_eq!(s1, s2, "bit-identical on every path");
-            assert_eq!(a, c);
-            let mut s3 = 0.0;
-            for (v, &m) in b.iter_mut().zip(&mu) {
-                *v *= (-(m - 2.1) * 0.37f64).exp() * if collided { m / 2.1 } else { 1.0 };
-                s3 += *v;
+    fn row_kernels_agree_with_plain_loops_and_across_instruction_sets() {
+        let mut rng = crate::rng::BatchRng::from_seed(5);
+        for n in [0, 1, 7, 8, 9, 64, 67] {
+            let s: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let a: Vec<f64> = (0..n).map(|_| 2.0 * rng.uniform()).collect();
+            let (total, mix) = sum_dot(&s, &a);
+            assert_eq!((total, mix), sum_dot_lanes(&s, &a), "n = {n}");
+            assert_eq!(mix.to_bits(), dot(&s, &a).to_bits(), "lane order, n = {n}");
+            assert!((total - s.iter().sum::<f64>()).abs() < 1e-13);
+            let (mut x, mut y) = (s.clone(), s.clone());
+            let sum = scale_sum(&mut x, &a, 0.7);
+            assert_eq!(sum, scale_sum_lanes(&mut y, &a, 0.7));
+            assert_eq!(x, y, "bit-identical on every path");
+            for k in 0..n {
+                assert_eq!(x[k], s[k] * (a[k] * 0.7), "same product as scale_by");
             }
-            assert!(((s1 - s3) / s3).abs() < 1e-14);
+            assert!((sum - x.iter().sum::<f64>()).abs() < 1e-13);
+            scale(&mut x, 3.0);
+            scale_const_lanes(&mut y, 3.0);
+            assert_eq!(x, y);
         }
+    }
+
+    #[test]
+    fn cumulative_search_finds_the_serial_scan_bin() {
+        // away from a boundary (where summation order may round either way) the chunked
+        // search picks the bin the plain serial scan picks, and never a zero bin
+        let mut rng = crate::rng::BatchRng::from_seed(6);
+        for n in [1, 5, 8, 13, 64, 70] {
+            for _ in 0..200 {
+                let mut q: Vec<f64> = (0..n)
+                    .map(|_| {
+                        if rng.uniform() < 0.3 {
+                            0.0
+                        } else {
+                            rng.uniform()
+                        }
+                    })
+                    .collect();
+                let total: f64 = q.iter().sum();
+                if total == 0.0 {
+                    continue;
+                }
+                q.iter_mut().for_each(|v| *v /= total);
+                let u = rng.uniform();
+                let mut acc = 0.0;
+                let mut serial = None;
+                let mut near = false;
+                for (j, &v) in q.iter().enumerate() {
+                    acc += v;
+                    near |= (acc - u).abs() < 1e-12;
+                    if serial.is_none() && u < acc {
+                        serial = Some(j);
+                    }
+                }
+                let got = find_cumulative(&q, u);
+                if let Some(j) = got {
+                    assert!(q[j] > 0.0, "picked a zero bin");
+                }
+                if !near {
+                    assert_eq!(got, serial, "n = {n}, u = {u}");
+                }
+            }
+        }
+        assert_eq!(find_cumulative(&[0.0, 0.5, 0.5], 1.0), None);
+        assert_eq!(find_cumulative(&[0.0, 0.5, 0.5], 0.0), Some(1));
     }
 }
