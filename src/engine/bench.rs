@@ -38,6 +38,8 @@ pub struct BenchCell {
     pub segments_per_s: f64,
     /// Seconds of the measurement.
     pub wall_s: f64,
+    /// Mean live photons per transport step over the lane width (pipeline only).
+    pub occupancy: Option<f64>,
 }
 
 /// Every cell and the ratios between them.
@@ -97,6 +99,7 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
                 interactions_per_s: t.ledger_value(LedgerTerm::Collisions) / r.wall_s,
                 segments_per_s: t.ledger_value(LedgerTerm::Segments) / r.wall_s,
                 wall_s: r.wall_s,
+                occupancy: occupancy(&r.counters.transport, scene.run.batch_size),
             };
             if best[i]
                 .as_ref()
@@ -120,6 +123,11 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
     })
 }
 
+/// Mean live photons per wavefront step over the lane width; none without steps.
+fn occupancy(transport: &crate::pipeline::counters::StageTime, width: u32) -> Option<f64> {
+    (transport.calls > 0).then(|| transport.items as f64 / (transport.calls as f64 * width as f64))
+}
+
 impl BenchReport {
     /// The text table: one line per cell, then the ratios.
     pub fn table(&self) -> String {
@@ -132,18 +140,19 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "{:<10} {:>8} {:>14} {:>16} {:>14}",
-            "engine", "threads", "photons/s", "interactions/s", "segments/s"
+            "{:<10} {:>8} {:>14} {:>16} {:>14} {:>10}",
+            "engine", "threads", "photons/s", "interactions/s", "segments/s", "occupancy"
         );
         for c in &self.cells {
             let _ = writeln!(
                 s,
-                "{:<10} {:>8} {:>14.4e} {:>16.4e} {:>14.4e}",
+                "{:<10} {:>8} {:>14.4e} {:>16.4e} {:>14.4e} {:>10}",
                 c.engine.name(),
                 c.threads,
                 c.photons_per_s,
                 c.interactions_per_s,
-                c.segments_per_s
+                c.segments_per_s,
+                c.occupancy.map_or("-".to_string(), |o| format!("{o:.3}"))
             );
         }
         let n = self.cells.last().map_or(1, |c| c.threads);

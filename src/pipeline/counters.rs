@@ -39,7 +39,10 @@ pub struct StageCounters {
     pub detection: StageTime,
     /// The scalar engine's whole per-photon loop (emission to death, binning included).
     pub scalar_trace: StageTime,
-    /// Time workers waited for a batch, and the collector for a result.
+    /// Streaming workers' lane bookkeeping: placing fresh photons, counting deaths, moving
+    /// a finished batch's records out of the shared staging.
+    pub lanes: StageTime,
+    /// Time workers waited to hand over a batch, and the collector for a result.
     pub worker_wait: StageTime,
     pub collector_wait: StageTime,
 }
@@ -52,6 +55,7 @@ impl AddAssign for StageCounters {
         self.interface_refraction += o.interface_refraction;
         self.detection += o.detection;
         self.scalar_trace += o.scalar_trace;
+        self.lanes += o.lanes;
         self.worker_wait += o.worker_wait;
         self.collector_wait += o.collector_wait;
     }

@@ -1,28 +1,26 @@
-//! emission `--chan<Work>-->` transport workers x N `--chan<Work>-->` detection (this thread),
-//! with empty buffers returning to emission through a free list. Photon i always uses stream
-//! f(seed, i) and batches are added to the run tally in batch order, block by block, so
-//! results are identical for any thread count, batch size (a multiple of 256) or engine. Memory is bounded by the pool of buffers, not by the photon count.
+//! The streaming driver: `threads` transport workers, each keeping its lanes full (`lanes`):
+//! a worker claims the next batch of the run whenever its lanes have room, emits its photons
+//! into dead lanes, and hands the batch's exits on when its last photon dies. The calling
+//! thread is worker 0 and also the detector: between its own steps it takes the other
+//! workers' finished batches (non-blocking) and adds every batch to the run tally in batch
+//! order. Nothing spins: a worker waits only when the hand-over channel is full, the
+//! detector only when it has nothing of its own left to trace, and both wait parked.
+//!
+//! Photon i always uses stream f(seed, i) and batches are added to the run tally in batch
+//! order, block by block, so results are identical for any thread count, batch size (a
+//! multiple of 256) or engine. Memory is bounded by the batches in flight, not by the
+//! photon count.
 
 use super::counters::StageCounters;
 use super::in_order::InOrder;
-use super::trace::trace_batch_until;
-use crate::photon::{ExitBatch, PhotonBatch};
+use super::lanes::{Lanes, FLIGHTS};
+use crate::photon::ExitBatch;
 use crate::scene::Scene;
-use crate::systems::{detect::detect, emit::emit};
-use crate::tally::moments::block_photons;
+use crate::systems::detect::detect;
 use crate::tally::{BatchTally, RunTally};
-use crossbeam_channel::{bounded, unbounded};
-use std::sync::atomic::{AtomicBool, Ordering};
+use crossbeam_channel::{bounded, unbounded, Receiver, Sender};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
-
-/// A batch buffer travelling round the pipeline.
-struct Work {
-    photons: PhotonBatch,
-    exits: ExitBatch,
-    scratch: Vec<f64>,
-    /// Traced to the end (false: stopped part-way, to be discarded).
-    complete: bool,
-}
 
 /// What a run produced.
 pub struct RunResult {
@@ -50,6 +48,120 @@ pub fn run_pipeline(
     run_pipeline_from(scene, threads, batches, None, stop, &mut |t, _| on_batch(t))
 }
 
+/// Where a worker's finished batches go.
+trait Sink {
+    fn finished(&mut self, exits: ExitBatch);
+    /// Called between wavefront steps.
+    fn between_steps(&mut self) {}
+}
+
+/// A spawned worker's sink: the hand-over channel to the detector, and the time spent
+/// waiting on it.
+struct Handover<'a> {
+    to_detector: &'a Sender<ExitBatch>,
+    counters: StageCounters,
+}
+
+impl Sink for Handover<'_> {
+    fn finished(&mut self, exits: ExitBatch) {
+        let t = Instant::now();
+        // the detector has gone only when the run is over
+        let _ = self.to_detector.send(exits);
+        self.counters.worker_wait.record(t, 0);
+    }
+}
+
+/// The detector: batches in order into the run tally; used buffers back to the workers.
+struct Detector<'a, 's> {
+    scene: &'s Scene,
+    pending: InOrder<ExitBatch>,
+    block: BatchTally,
+    tally: RunTally,
+    counters: StageCounters,
+    from_workers: Receiver<ExitBatch>,
+    free: Sender<ExitBatch>,
+    on_batch: &'a mut dyn FnMut(u64, &RunTally),
+}
+
+impl Detector<'_, '_> {
+    fn accept(&mut self, exits: ExitBatch) {
+        self.pending.push(exits.batch_id, exits);
+        while let Some(e) = self.pending.pop_ready() {
+            let t = Instant::now();
+            detect(&e, self.scene, &mut self.block, &mut self.tally);
+            self.counters.detection.record(t, e.len());
+            (self.on_batch)(e.photons, &self.tally);
+            let _ = self.free.send(e);
+        }
+    }
+
+    /// Wait (parked) for the other workers' batches until batch `end` is due or every
+    /// worker has gone.
+    fn drain(&mut self, end: u64) {
+        while self.pending.next() < end {
+            let t = Instant::now();
+            let Ok(e) = self.from_workers.recv() else {
+                break;
+            };
+            self.counters.collector_wait.record(t, 0);
+            self.accept(e);
+        }
+    }
+}
+
+impl Sink for Detector<'_, '_> {
+    fn finished(&mut self, exits: ExitBatch) {
+        self.accept(exits);
+    }
+
+    fn between_steps(&mut self) {
+        while let Ok(e) = self.from_workers.try_recv() {
+            self.accept(e);
+        }
+    }
+}
+
+/// The batches of a run handed out one at a time to whichever worker has room.
+struct Claims<'a> {
+    next: AtomicU64,
+    end: u64,
+    stop: &'a AtomicBool,
+}
+
+impl Claims<'_> {
+    fn claim(&self) -> Option<u64> {
+        if self.stop.load(Ordering::Relaxed) {
+            return None;
+        }
+        let b = self.next.fetch_add(1, Ordering::Relaxed);
+        (b < self.end).then_some(b)
+    }
+}
+
+/// One worker: refill, step, retire, until the run has no batch left and its lanes are
+/// empty, or `stop` is set (the batches in flight are then dropped, never tallied).
+fn work(
+    scene: &Scene,
+    claims: &Claims<'_>,
+    free: &Receiver<ExitBatch>,
+    sink: &mut dyn Sink,
+) -> StageCounters {
+    let mut c = StageCounters::default();
+    let mut lanes = Lanes::new(scene);
+    let mut claim = || claims.claim();
+    let mut spare = || free.try_recv().unwrap_or_default();
+    loop {
+        lanes.refill(&mut claim, &mut spare, &mut c);
+        if lanes.live() == 0 || claims.stop.load(Ordering::Relaxed) {
+            break;
+        }
+        lanes.step(&mut c);
+        lanes.retire(&mut c, &mut |e| sink.finished(e));
+        sink.between_steps();
+    }
+    c
+}
+
 /// As `run_pipeline`, continuing `resume` (a checkpoint holding the batches before
 /// `batches.start`); `on_batch(photons, tally)` sees the tally after each batch.
 pub fn run_pipeline_from(
@@ -63,25 +175,15 @@ pub fn run_pipeline_from(
     let start = Instant::now();
     let threads = threads.max(1);
     let bins = scene.grid.bins;
-    let run = &scene.run;
-    let batch_size = run.batch_size as u64;
-    let block = block_photons(run.batch_size);
-    let weight_w = scene.total_power_w / run.photons as f64;
-    let pool = 2 * threads + 2;
-    let (free_tx, free_rx) = unbounded::<Work>();
-    for _ in 0..pool {
-        free_tx
-            .send(Work {
-                photons: PhotonBatch::new(bins),
-                exits: ExitBatch::default(),
-                scratch: Vec::new(),
-                complete: false,
-            })
-            .expect("free list open");
-    }
-    let (work_tx, work_rx) = bounded::<Work>(threads + 1);
-    let (done_tx, done_rx) = bounded::<(Work, StageCounters)>(pool);
-    let mut tally = resume.unwrap_or_else(|| {
+    let claims = Claims {
+        next: AtomicU64::new(batches.start),
+        end: batches.end,
+        stop,
+    };
+    // room for a few batches per worker: a full channel parks the sender, never spins long
+    let (done_tx, done_rx) = bounded::<ExitBatch>(FLIGHTS * threads);
+    let (free_tx, free_rx) = unbounded::<ExitBatch>();
+    let tally = resume.unwrap_or_else(|| {
         RunTally::new(
             bins,
             scene.layout.blocks,
@@ -89,102 +191,45 @@ pub fn run_pipeline_from(
             scene.fixed_scale(),
         )
     });
-    let mut counters = StageCounters::default();
-    let mut interrupted = false;
-
+    let mut detector = Detector {
+        scene,
+        pending: InOrder::new(batches.start),
+        block: BatchTally::new(bins, scene.layout.blocks, scene.figures.len()),
+        tally,
+        counters: StageCounters::default(),
+        from_workers: done_rx,
+        free: free_tx,
+        on_batch,
+    };
     std::thread::scope(|s| {
-        // emission
-        let emit_counters = s.spawn({
-            let batches = batches.clone();
-            move || {
-                let mut c = StageCounters::default();
-                for b in batches {
-                    if stop.load(Ordering::Relaxed) {
-                        break;
-                    }
-                    let Ok(mut w) = free_rx.recv() else { break };
-                    let t = Instant::now();
-                    let first = b * batch_size;
-                    let count = (run.photons.saturating_sub(first)).min(batch_size);
-                    w.photons.clear();
-                    w.photons.batch_id = b;
-                    w.exits.reset(bins, first, count, block);
-                    w.exits.batch_id = b;
-                    emit(
-                        &mut w.photons,
-                        scene,
-                        first..first + count,
-                        weight_w,
-                        &mut w.exits,
-                    );
-                    c.emission.record(t, count as usize);
-                    if work_tx.send(w).is_err() {
-                        break;
-                    }
-                }
-                c
-            }
-        });
-        // transport workers
-        for _ in 0..threads {
-            let work_rx = work_rx.clone();
-            let done_tx = done_tx.clone();
-            s.spawn(move || loop {
-                let t = Instant::now();
-                let Ok(mut w) = work_rx.recv() else { break };
-                let mut c = StageCounters::default();
-                c.worker_wait.record(t, 0);
-                w.complete = trace_batch_until(
-                    &mut w.photons,
-                    scene,
-                    &mut w.exits,
-                    &mut w.scratch,
-                    &mut c,
-                    stop,
-                );
-                if done_tx.send((w, c)).is_err() {
-                    break;
-                }
-            });
-        }
+        let workers: Vec<_> = (1..threads)
+            .map(|_| {
+                let (done_tx, free_rx, claims) = (done_tx.clone(), free_rx.clone(), &claims);
+                s.spawn(move || {
+                    let mut sink = Handover {
+                        to_detector: &done_tx,
+                        counters: StageCounters::default(),
+                    };
+                    let mut c = work(scene, claims, &free_rx, &mut sink);
+                    c += sink.counters;
+                    c
+                })
+            })
+            .collect();
         drop(done_tx);
-        drop(work_rx);
-        // detection, in batch order
-        let mut pending: InOrder<Work> = InOrder::new(batches.start);
-        let mut scratch_tally = BatchTally::new(bins, scene.layout.blocks, scene.figures.len());
-        while pending.next() < batches.end {
-            let t = Instant::now();
-            let Ok((w, c)) = done_rx.recv() else {
-                interrupted = true;
-                break;
-            };
-            counters.collector_wait.record(t, 0);
-            counters += c;
-            if !w.complete {
-                // stopped part-way: never tallied, so the tally holds whole batches only
-                // (the ones after it wait in `pending` and are dropped with it)
-                interrupted = true;
-                let _ = free_tx.send(w);
-                continue;
-            }
-            pending.push(w.exits.batch_id, w);
-            while let Some(w) = pending.pop_ready() {
-                let t = Instant::now();
-                detect(&w.exits, scene, &mut scratch_tally, &mut tally);
-                counters.detection.record(t, w.exits.len());
-                on_batch(w.exits.photons, &tally);
-                let _ = free_tx.send(w);
-            }
+        let own = work(scene, &claims, &free_rx, &mut detector);
+        detector.counters += own;
+        detector.drain(batches.end);
+        for w in workers {
+            detector.counters += w.join().expect("transport worker");
         }
-        drop(free_tx);
-        counters += emit_counters.join().expect("emission thread");
     });
     RunResult {
-        tally,
+        interrupted: detector.pending.next() < batches.end,
+        tally: detector.tally,
         wall_s: start.elapsed().as_secs_f64(),
-        counters,
+        counters: detector.counters,
         threads,
-        interrupted,
         engine: "pipeline",
     }
 }

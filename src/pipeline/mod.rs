@@ -1,5 +1,5 @@
-//! The driver: emission, transport workers and detection connected by crossbeam channels,
-//! batch buffers recycled through a free list; stage counters. No physics here.
+//! The driver: streaming transport workers that keep their lanes full (emission at refill)
+//! and detection in batch order on the calling thread; stage counters. No physics here.
 //!
 //! Callers trace through `engine::trace`, which picks the driver here; the drivers' own
 //! entry points are crate-internal re-exports.
@@ -7,6 +7,7 @@
 pub mod counters;
 pub mod driver;
 pub mod in_order;
+pub mod lanes;
 pub mod scalar;
 pub mod trace;
 

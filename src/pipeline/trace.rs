@@ -1,6 +1,7 @@
 //! The wavefront loop of one batch (pbrt-v4's depth loop): every live photon takes one
 //! transport step, then collided photons interact and photons on a boundary refract, then
-//! the dead are compacted away, until none is left.
+//! the dead are compacted away, until none is left. [`step`] is the one place the pipeline
+//! calls the transport systems; the streaming workers (`lanes`) use it too.
 
 use super::counters::StageCounters;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
@@ -9,8 +10,35 @@ use crate::systems::{interact::interact, refract::refract, transport::transport}
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-fn count(batch: &PhotonBatch, fate: Fate) -> usize {
+pub(crate) fn count(batch: &PhotonBatch, fate: Fate) -> usize {
     batch.fate.iter().filter(|f| **f == fate).count()
+}
+
+/// One wavefront step of the `live` photons of `batch`: transport, interaction of the
+/// collided, refraction of those on a boundary; ledgers and exits go to `exits` (indexed by
+/// `batch.photon`). Returns the photons still alive.
+pub(crate) fn step(
+    batch: &mut PhotonBatch,
+    scene: &Scene,
+    exits: &mut ExitBatch,
+    scratch: &mut Vec<f64>,
+    counters: &mut StageCounters,
+    live: usize,
+) -> usize {
+    let t = Instant::now();
+    transport(batch, scene, &mut exits.ledgers);
+    counters.transport.record(t, live);
+
+    let collided = count(batch, Fate::Collided);
+    let t = Instant::now();
+    interact(batch, scene, &mut exits.ledgers, scratch);
+    counters.particle_interaction.record(t, collided);
+
+    let t = Instant::now();
+    let at_interface = count(batch, Fate::AtInterface);
+    refract(batch, scene, exits);
+    counters.interface_refraction.record(t, at_interface);
+    batch.len() - count(batch, Fate::Dead)
 }
 
 /// Trace `batch` to extinction, recording exits (ordered by photon) and each photon's
@@ -42,23 +70,9 @@ pub fn trace_batch_until(
         if stop.load(Ordering::Relaxed) {
             return false;
         }
-        let t = Instant::now();
-        transport(batch, scene, &mut exits.ledgers);
-        counters.transport.record(t, live);
-
-        let collided = count(batch, Fate::Collided);
-        let t = Instant::now();
-        interact(batch, scene, &mut exits.ledgers, scratch);
-        counters.particle_interaction.record(t, collided);
-
-        let t = Instant::now();
-        let at_interface = count(batch, Fate::AtInterface);
-        refract(batch, scene, exits);
-        counters.interface_refraction.record(t, at_interface);
-
+        live = step(batch, scene, exits, scratch, counters, live);
         // dead photons cost a skipped branch, moving 64-bin rows costs more: compact only
         // when a quarter of the batch is dead (this depends on the batch alone: deterministic)
-        live = batch.len() - count(batch, Fate::Dead);
         if live == 0 {
             batch.clear();
         } else if 4 * live < 3 * batch.len() {

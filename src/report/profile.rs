@@ -46,6 +46,7 @@ impl Profile {
             st("interface_refraction", &c.interface_refraction, true),
             st("detection", &c.detection, false),
             st("scalar_trace", &c.scalar_trace, false),
+            st("lane_bookkeeping", &c.lanes, false),
             st("wait_worker_for_batch", &c.worker_wait, false),
             st("wait_detection_for_result", &c.collector_wait, false),
         ];

@@ -1,0 +1,323 @@
+//! A streaming worker's lanes: a photon array of fixed width (the batch size) kept full by
+//! refilling the lanes of dead photons with newly emitted ones, so that a wavefront step
+//! works on a full array instead of a batch's long multiple-scattering tail.
+//!
+//! Photons of several batches share the lanes. Each batch in flight owns a ring slot `r`;
+//! its photon `j` is lane-tagged `r * batch_size + j`, which indexes the shared staging
+//! ledgers and tags its exit records. When a batch's last photon dies its records (in event
+//! order per photon) and ledgers move into the batch's own `ExitBatch`, exactly what tracing
+//! it alone gives: photon g draws only from stream f(seed, g) and every per-photon sum is
+//! taken in the same order, so refilling cannot change any tally.
+
+use super::counters::StageCounters;
+use super::trace::{count, step as wavefront_step};
+use crate::photon::{ExitBatch, Fate, PhotonBatch};
+use crate::scene::Scene;
+use crate::systems::emit::emit;
+use crate::tally::moments::block_photons;
+use std::time::Instant;
+
+/// Batches a worker keeps in flight. A batch stays open until its slowest photon dies; with
+/// this many, a straggler rarely stops the refill (see docs/architecture.md, streaming).
+pub const FLIGHTS: usize = 16;
+
+/// The tag of a dead lane whose death is already counted.
+const RETIRED: u32 = u32::MAX;
+
+/// One batch in flight.
+struct Flight {
+    exits: ExitBatch,
+    /// Next photon of the run to emit, and the end of the batch's photons.
+    next: u64,
+    end: u64,
+    /// Emitted and not yet dead.
+    live: u64,
+}
+
+impl Flight {
+    fn finished(&self) -> bool {
+        self.next == self.end && self.live == 0
+    }
+}
+
+pub struct Lanes<'s> {
+    scene: &'s Scene,
+    width: usize,
+    batch_size: u64,
+    weight_w: f64,
+    lanes: PhotonBatch,
+    /// Ledgers (by tag) and exit records (tagged) of every batch in flight.
+    staging: ExitBatch,
+    flights: Vec<Option<Flight>>,
+    /// The ring slot whose batch is being emitted.
+    emitting: Option<usize>,
+    /// Newly emitted photons on their way into the lanes.
+    fresh: PhotonBatch,
+    holes: Vec<usize>,
+    scratch: Vec<f64>,
+    live: usize,
+}
+
+impl<'s> Lanes<'s> {
+    pub fn new(scene: &'s Scene) -> Self {
+        let bins = scene.grid.bins;
+        let run = &scene.run;
+        let batch_size = run.batch_size as u64;
+        let mut staging = ExitBatch::default();
+        staging.reset(bins, 0, FLIGHTS as u64 * batch_size, batch_size);
+        Self {
+            scene,
+            width: run.batch_size as usize,
+            batch_size,
+            weight_w: scene.total_power_w / run.photons as f64,
+            lanes: PhotonBatch::new(bins),
+            staging,
+            flights: (0..FLIGHTS).map(|_| None).collect(),
+            emitting: None,
+            fresh: PhotonBatch::new(bins),
+            holes: Vec::new(),
+            scratch: Vec::new(),
+            live: 0,
+        }
+    }
+
+    /// Photons alive in the lanes.
+    pub fn live(&self) -> usize {
+        self.live
+    }
+
+    /// Fill every free lane with new photons, starting batches from `claim` (which gives
+    /// the next batch of the run to trace, or none) as the emitting one runs out;
+    /// `spare` supplies a recycled `ExitBatch` for each.
+    pub fn refill(
+        &mut self,
+        claim: &mut dyn FnMut() -> Option<u64>,
+        spare: &mut dyn FnMut() -> ExitBatch,
+        counters: &mut StageCounters,
+    ) {
+        self.holes.clear();
+        self.holes
+            .extend((0..self.lanes.len()).filter(|&i| self.lanes.fate[i] == Fate::Dead));
+        let room = self.holes.len() + (self.width - self.lanes.len());
+        self.fresh.clear();
+        let t = Instant::now();
+        while self.fresh.len() < room {
+            let Some(r) = self.emitting_slot(claim, spare) else {
+                break;
+            };
+            let f = self.flights[r].as_mut().expect("emitting slot in flight");
+            let n = ((room - self.fresh.len()) as u64).min(f.end - f.next);
+            let from = self.fresh.len();
+            emit(
+                &mut self.fresh,
+                self.scene,
+                f.next..f.next + n,
+                self.weight_w,
+                &mut f.exits,
+            );
+            for k in from..self.fresh.len() {
+                let j = self.fresh.photon[k] as usize;
+                let tag = r * self.batch_size as usize + j;
+                self.staging.ledgers[tag] = f.exits.ledgers[j];
+                self.fresh.photon[k] = tag as u32;
+            }
+            f.next += n;
+            f.live += n;
+        }
+        counters.emission.record(t, self.fresh.len());
+        let t = Instant::now();
+        self.place_fresh();
+        // after the run's last emission the lanes drain: compact as a lone batch would
+        let dead = self.lanes.len() - self.live;
+        if 4 * dead > self.lanes.len() {
+            self.lanes.compact();
+        }
+        counters.lanes.record(t, self.fresh.len());
+    }
+
+    /// The ring slot to emit from: the emitting batch while it has photons left, else a new
+    /// batch from `claim` in a free slot (none when the ring is full or the run is done).
+    fn emitting_slot(
+        &mut self,
+        claim: &mut dyn FnMut() -> Option<u64>,
+        spare: &mut dyn FnMut() -> ExitBatch,
+    ) -> Option<usize> {
+        if let Some(r) = self.emitting {
+            let f = self.flights[r].as_ref().expect("emitting slot in flight");
+            if f.next < f.end {
+                return Some(r);
+            }
+        }
+        let r = self.flights.iter().position(Option::is_none)?;
+        let b = claim()?;
+        let run = &self.scene.run;
+        let first = b * self.batch_size;
+        let photons = run.photons.saturating_sub(first).min(self.batch_size);
+        let mut exits = spare();
+        exits.reset(
+            self.scene.grid.bins,
+            first,
+            photons,
+            block_photons(run.batch_size),
+        );
+        exits.batch_id = b;
+        self.flights[r] = Some(Flight {
+            exits,
+            next: first,
+            end: first + photons,
+            live: 0,
+        });
+        self.emitting = Some(r);
+        Some(r)
+    }
+
+    /// Move the fresh photons into the dead lanes, then append the rest.
+    fn place_fresh(&mut self) {
+        let n = self.fresh.len();
+        for k in 0..n {
+            match self.holes.get(k) {
+                Some(&d) => overwrite_lane(&mut self.lanes, d, &mut self.fresh, k),
+                None => append_lane(&mut self.lanes, &self.fresh, k),
+            }
+        }
+        self.live += n;
+    }
+
+    /// One wavefront step over the lanes; counts each death against its batch.
+    pub fn step(&mut self, counters: &mut StageCounters) {
+        let (lanes, staging) = (&mut self.lanes, &mut self.staging);
+        wavefront_step(
+            lanes,
+            self.scene,
+            staging,
+            &mut self.scratch,
+            counters,
+            self.live,
+        );
+        let t = Instant::now();
+        let bs = self.batch_size as usize;
+        for i in 0..self.lanes.len() {
+            if self.lanes.fate[i] == Fate::Dead && self.lanes.photon[i] != RETIRED {
+                let r = self.lanes.photon[i] as usize / bs;
+                self.flights[r]
+                    .as_mut()
+                    .expect("photon's batch in flight")
+                    .live -= 1;
+                self.lanes.photon[i] = RETIRED;
+                self.live -= 1;
+            }
+        }
+        debug_assert_eq!(self.live, self.lanes.len() - count(&self.lanes, Fate::Dead));
+        counters.lanes.record(t, 0);
+    }
+
+    /// Hand every batch whose photons are all dead to `done`, its records ordered by photon.
+    pub fn retire(&mut self, counters: &mut StageCounters, done: &mut dyn FnMut(ExitBatch)) {
+        let finished: Vec<bool> = (self.flights.iter())
+            .map(|f| f.as_ref().is_some_and(Flight::finished))
+            .collect();
+        if !finished.contains(&true) {
+            return;
+        }
+        let t = Instant::now();
+        self.move_records(&finished);
+        let bs = self.batch_size as usize;
+        for r in (0..FLIGHTS).filter(|&r| finished[r]) {
+            let mut f = self.flights[r].take().expect("finished slot in flight");
+            let tags = r * bs..r * bs + f.exits.photons as usize;
+            for (mine, staged) in f
+                .exits
+                .ledgers
+                .iter_mut()
+                .zip(&mut self.staging.ledgers[tags])
+            {
+                *mine = std::mem::take(staged);
+            }
+            f.exits.order_by_photon();
+            if self.emitting == Some(r) {
+                self.emitting = None;
+            }
+            counters.lanes.record(t, 0);
+            done(f.exits);
+        }
+    }
+
+    /// Move the staged records of the `finished` ring slots into their batches (untagged),
+    /// keeping the others in place and in order.
+    fn move_records(&mut self, finished: &[bool]) {
+        let (nb, bs) = (self.staging.bins, self.batch_size as usize);
+        let s = &mut self.staging;
+        let mut kept = 0;
+        for i in 0..s.len() {
+            let tag = s.photon[i] as usize;
+            let r = tag / bs;
+            if finished[r] {
+                let f = self.flights[r].as_mut().expect("finished slot in flight");
+                let power = &s.power[i * nb..(i + 1) * nb];
+                // weight 1: the staged power is already weighted, and x * 1.0 == x
+                f.exits.push(
+                    s.kind[i],
+                    (tag - r * bs) as u32,
+                    s.pos[i],
+                    s.dir[i],
+                    s.diffuse[i],
+                    1.0,
+                    power,
+                );
+                continue;
+            }
+            if kept != i {
+                s.kind[kept] = s.kind[i];
+                s.photon[kept] = s.photon[i];
+                s.pos[kept] = s.pos[i];
+                s.dir[kept] = s.dir[i];
+                s.diffuse[kept] = s.diffuse[i];
+                s.power.copy_within(i * nb..(i + 1) * nb, kept * nb);
+            }
+            kept += 1;
+        }
+        s.kind.truncate(kept);
+        s.photon.truncate(kept);
+        s.pos.truncate(kept);
+        s.dir.truncate(kept);
+        s.diffuse.truncate(kept);
+        s.power.truncate(kept * nb);
+    }
+}
+
+/// Put photon `k` of `src` into lane `d` of `dst` (a dead lane); its stream moves with it.
+fn overwrite_lane(dst: &mut PhotonBatch, d: usize, src: &mut PhotonBatch, k: usize) {
+    let nb = dst.bins;
+    dst.pos[d] = src.pos[k];
+    dst.dir[d] = src.dir[k];
+    dst.weight[d] = src.weight[k];
+    dst.spectrum[d * nb..(d + 1) * nb].copy_from_slice(src.row(k));
+    dst.bin[d] = src.bin[k];
+    dst.region[d] = src.region[k];
+    dst.fate[d] = src.fate[k];
+    dst.hit[d] = src.hit[k];
+    dst.events[d] = src.events[k];
+    dst.scatters[d] = src.scatters[k];
+    dst.initial_weight[d] = src.initial_weight[k];
+    dst.photon[d] = src.photon[k];
+    std::mem::swap(&mut dst.rng[d], &mut src.rng[k]);
+}
+
+/// Append photon `k` of `src` (fresh from emission) to `dst`.
+fn append_lane(dst: &mut PhotonBatch, src: &PhotonBatch, k: usize) {
+    let i = dst.push(
+        src.pos[k],
+        src.dir[k],
+        src.weight[k],
+        src.bin[k],
+        src.region[k],
+        src.photon[k],
+        src.rng[k].clone(),
+    );
+    dst.row_mut(i).copy_from_slice(src.row(k));
+    dst.fate[i] = src.fate[k];
+    dst.hit[i] = src.hit[k];
+    dst.events[i] = src.events[k];
+    dst.scatters[i] = src.scatters[k];
+    dst.initial_weight[i] = src.initial_weight[k];
+}
