@@ -38,6 +38,9 @@ pub struct StudyArgs {
     /// Photons of the reference run.
     #[arg(long)]
     pub reference_photons: Option<u64>,
+    /// Independent seeds per rung (RMS error and spread over them; at least 2) [default: 8].
+    #[arg(long)]
+    pub seeds: Option<usize>,
 }
 
 pub fn study(a: &StudyArgs) -> Result<(), Error> {
@@ -51,6 +54,7 @@ pub fn study(a: &StudyArgs) -> Result<(), Error> {
         base_photons: a.base_photons,
         rungs: a.rungs,
         reference_photons: a.reference_photons,
+        seeds: a.seeds,
     };
     let report = crate::study::run(&req, &mut |line| eprintln!("{line}"))?;
     println!("{}", report.markdown);
@@ -60,7 +64,7 @@ pub fn study(a: &StudyArgs) -> Result<(), Error> {
     if let (Some(w), Some(ratio)) = (&report.winner, report.winner_fom_xy_ratio) {
         println!(
             "winner (highest xy FOM without a significant systematic error): {w}, FOM_xy {ratio:.2} x {}",
-            report.baseline
+            report.baselines[0]
         );
     }
     eprintln!(

@@ -4,9 +4,9 @@
 //!
 //! Photons of several batches share the lanes. Each batch in flight owns a ring slot `r`;
 //! its photon `j` is lane-tagged `r * batch_size + j`, which indexes the shared staging
-//! ledgers and tags its exit records. When a batch's last photon dies its records (in event
-//! order per photon) and ledgers move into the batch's own `ExitBatch`, exactly what tracing
-//! it alone gives: photon g draws only from stream f(seed, g) and every per-photon sum is
+//! ledgers and tags its exit records. After every step the new records move to their batch's
+//! own `ExitBatch` (in event order per photon); when a batch's last photon dies its ledgers
+//! follow and the batch is handed on, holding exactly what tracing it alone gives: photon g draws only from stream f(seed, g) and every per-photon sum is
 //! taken in the same order, so refilling cannot change any tally.
 
 use super::counters::StageCounters;
@@ -60,11 +60,16 @@ pub struct Lanes<'s> {
 
 impl<'s> Lanes<'s> {
     pub fn new(scene: &'s Scene) -> Self {
+        Self::with_flights(scene, FLIGHTS)
+    }
+
+    /// Lanes keeping at most `flights` batches in flight.
+    pub fn with_flights(scene: &'s Scene, flights: usize) -> Self {
         let bins = scene.grid.bins;
         let run = &scene.run;
         let batch_size = run.batch_size as u64;
         let mut staging = ExitBatch::default();
-        staging.reset(bins, 0, FLIGHTS as u64 * batch_size, batch_size);
+        staging.reset(bins, 0, flights as u64 * batch_size, batch_size);
         Self {
             scene,
             width: run.batch_size as usize,
@@ -72,7 +77,7 @@ impl<'s> Lanes<'s> {
             weight_w: scene.total_power_w / run.photons as f64,
             lanes: PhotonBatch::new(bins),
             staging,
-            flights: (0..FLIGHTS).map(|_| None).collect(),
+            flights: (0..flights).map(|_| None).collect(),
             emitting: None,
             fresh: PhotonBatch::new(bins),
             holes: Vec::new(),
@@ -183,7 +188,8 @@ impl<'s> Lanes<'s> {
         self.live += n;
     }
 
-    /// One wavefront step over the lanes; counts each death against its batch.
+    /// One wavefront step over the lanes; hands its exit records to their batches and
+    /// counts each death against its batch.
     pub fn step(&mut self, counters: &mut StageCounters) {
         let (lanes, staging) = (&mut self.lanes, &mut self.staging);
         wavefront_step(
@@ -195,6 +201,7 @@ impl<'s> Lanes<'s> {
             self.live,
         );
         let t = Instant::now();
+        self.distribute_records();
         let bs = self.batch_size as usize;
         for i in 0..self.lanes.len() {
             if self.lanes.fate[i] == Fate::Dead && self.lanes.photon[i] != RETIRED {
@@ -213,16 +220,12 @@ impl<'s> Lanes<'s> {
 
     /// Hand every batch whose photons are all dead to `done`, its records ordered by photon.
     pub fn retire(&mut self, counters: &mut StageCounters, done: &mut dyn FnMut(ExitBatch)) {
-        let finished: Vec<bool> = (self.flights.iter())
-            .map(|f| f.as_ref().is_some_and(Flight::finished))
-            .collect();
-        if !finished.contains(&true) {
-            return;
-        }
-        let t = Instant::now();
-        self.move_records(&finished);
         let bs = self.batch_size as usize;
-        for r in (0..FLIGHTS).filter(|&r| finished[r]) {
+        for r in 0..self.flights.len() {
+            if !self.flights[r].as_ref().is_some_and(Flight::finished) {
+                continue;
+            }
+            let t = Instant::now();
             let mut f = self.flights[r].take().expect("finished slot in flight");
             let tags = r * bs..r * bs + f.exits.photons as usize;
             for (mine, staged) in f
@@ -242,46 +245,32 @@ impl<'s> Lanes<'s> {
         }
     }
 
-    /// Move the staged records of the `finished` ring slots into their batches (untagged),
-    /// keeping the others in place and in order.
-    fn move_records(&mut self, finished: &[bool]) {
+    /// Move the records the last step staged into their batches (untagged), each record
+    /// once, in event order.
+    fn distribute_records(&mut self) {
         let (nb, bs) = (self.staging.bins, self.batch_size as usize);
         let s = &mut self.staging;
-        let mut kept = 0;
         for i in 0..s.len() {
             let tag = s.photon[i] as usize;
             let r = tag / bs;
-            if finished[r] {
-                let f = self.flights[r].as_mut().expect("finished slot in flight");
-                let power = &s.power[i * nb..(i + 1) * nb];
-                // weight 1: the staged power is already weighted, and x * 1.0 == x
-                f.exits.push(
-                    s.kind[i],
-                    (tag - r * bs) as u32,
-                    s.pos[i],
-                    s.dir[i],
-                    s.diffuse[i],
-                    1.0,
-                    power,
-                );
-                continue;
-            }
-            if kept != i {
-                s.kind[kept] = s.kind[i];
-                s.photon[kept] = s.photon[i];
-                s.pos[kept] = s.pos[i];
-                s.dir[kept] = s.dir[i];
-                s.diffuse[kept] = s.diffuse[i];
-                s.power.copy_within(i * nb..(i + 1) * nb, kept * nb);
-            }
-            kept += 1;
+            let f = self.flights[r].as_mut().expect("record's batch in flight");
+            // weight 1: the staged power is already weighted, and x * 1.0 == x
+            f.exits.push(
+                s.kind[i],
+                (tag - r * bs) as u32,
+                s.pos[i],
+                s.dir[i],
+                s.diffuse[i],
+                1.0,
+                &s.power[i * nb..(i + 1) * nb],
+            );
         }
-        s.kind.truncate(kept);
-        s.photon.truncate(kept);
-        s.pos.truncate(kept);
-        s.dir.truncate(kept);
-        s.diffuse.truncate(kept);
-        s.power.truncate(kept * nb);
+        s.kind.clear();
+        s.photon.clear();
+        s.pos.clear();
+        s.dir.clear();
+        s.diffuse.clear();
+        s.power.clear();
     }
 }
 
@@ -320,4 +309,89 @@ fn append_lane(dst: &mut PhotonBatch, src: &PhotonBatch, k: usize) {
     dst.events[i] = src.events[k];
     dst.scatters[i] = src.scatters[k];
     dst.initial_weight[i] = src.initial_weight[k];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::trace::trace_batch;
+    use std::path::Path;
+
+    /// Batch `b` traced alone, as the scalar-order reference.
+    fn alone(scene: &Scene, b: u64) -> ExitBatch {
+        let run = &scene.run;
+        let bs = run.batch_size as u64;
+        let (first, n) = (b * bs, run.photons.saturating_sub(b * bs).min(bs));
+        let mut exits = ExitBatch::default();
+        exits.reset(scene.grid.bins, first, n, block_photons(run.batch_size));
+        let mut batch = PhotonBatch::new(scene.grid.bins);
+        let w = scene.total_power_w / run.photons as f64;
+        emit(&mut batch, scene, first..first + n, w, &mut exits);
+        let mut c = StageCounters::default();
+        trace_batch(&mut batch, scene, &mut exits, &mut Vec::new(), &mut c);
+        exits
+    }
+
+    /// A record as comparable bits: kind, photon, position and direction, diffuse, power.
+    type Record = (String, u32, [u64; 6], bool, Vec<u64>);
+
+    /// The records of `e` in photon order.
+    fn records(e: &ExitBatch) -> Vec<Record> {
+        let bits = |v: glam::DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+        (e.order.iter().map(|&r| r as usize))
+            .map(|r| {
+                let (p, d) = (bits(e.pos[r]), bits(e.dir[r]));
+                (
+                    format!("{:?}", e.kind[r]),
+                    e.photon[r],
+                    [p[0], p[1], p[2], d[0], d[1], d[2]],
+                    e.diffuse[r],
+                    e.row(r).iter().map(|x| x.to_bits()).collect(),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn refilled_lanes_give_every_batch_exactly_as_traced_alone() {
+        let led = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
+        // 12 batches, the last one partial, so batches overlap in the lanes and one is short
+        let ov = ["run.photons=3000", "run.batch_size=256"].map(String::from);
+        let scene = crate::scene::load(&led, &ov).unwrap();
+        // 2 in flight: the ring fills and a straggler holds the refill back
+        for flights in [FLIGHTS, 2] {
+            check_against_alone(&scene, Lanes::with_flights(&scene, flights));
+        }
+    }
+
+    fn check_against_alone(scene: &Scene, mut lanes: Lanes<'_>) {
+        let mut next = 0u64;
+        let mut claim = || (next < 12).then(|| (next, next += 1).0);
+        let mut spare = ExitBatch::default;
+        let mut c = StageCounters::default();
+        let mut done: Vec<ExitBatch> = Vec::new();
+        loop {
+            lanes.refill(&mut claim, &mut spare, &mut c);
+            if lanes.live() == 0 {
+                break;
+            }
+            lanes.step(&mut c);
+            lanes.retire(&mut c, &mut |e| done.push(e));
+        }
+        done.sort_by_key(|e| e.batch_id);
+        assert_eq!(
+            done.iter().map(|e| e.batch_id).collect::<Vec<_>>(),
+            (0..12).collect::<Vec<_>>()
+        );
+        for e in &done {
+            let want = alone(scene, e.batch_id);
+            assert_eq!(
+                (e.first_photon, e.photons),
+                (want.first_photon, want.photons)
+            );
+            assert_eq!(e.ledgers, want.ledgers, "batch {}", e.batch_id);
+            assert_eq!(e.emitted, want.emitted, "batch {}", e.batch_id);
+            assert_eq!(records(e), records(&want), "batch {}", e.batch_id);
+        }
+    }
 }

@@ -1,9 +1,12 @@
-//! `speed_accuracy.png` / `.svg`: error against wall time, log-log, one line per method, in
-//! three panels (central-zone xy, d, relative total flux). Lines falling as t^-1/2 are
-//! noise-limited; a line that flattens has met its method's systematic error.
+//! `speed_accuracy.png` / `.svg`: root-mean-square error over the seeds against mean wall
+//! time, log-log, in three panels (central-zone xy, d, relative total flux). One colour per
+//! spectral method, one line style per phase model, one marker per bin count, so the legend
+//! (outside the panels) stays short however many methods there are. A grey dashed guide
+//! falls as t^-1/2, the noise-limited slope; a method's systematic error, where it is
+//! significant, is drawn as a thin horizontal line in its colour: its bias floor.
 
-use super::Cell;
-use crate::config::Estimator;
+use super::spread::Rung;
+use super::{spectral_axis, MethodSummary, Phase};
 use crate::error::Error;
 use crate::io::png::encode_rgb8;
 use crate::report::font::{ensure_font, FAMILY};
@@ -11,26 +14,53 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-const SIZE: (u32, u32) = (1650, 600);
-const PALETTE: [RGBColor; 8] = [
+const SIZE: (u32, u32) = (1900, 620);
+/// Width of the legend column at the right.
+const LEGEND_W: u32 = 250;
+const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
     RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
+    RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
 ];
+const GREY: RGBColor = RGBColor(120, 120, 120);
 
-/// What a panel plots of a cell.
-type Quantity = (&'static str, fn(&Cell) -> f64);
+/// What a panel plots: title, a rung's RMS error, a method's bias (absolute, if significant).
+struct Quantity {
+    title: &'static str,
+    rms: fn(&Rung) -> f64,
+    bias: fn(&MethodSummary) -> Option<f64>,
+}
 
 const PANELS: [Quantity; 3] = [
-    ("central zone |xy - xy_ref|", |c| c.errors.xy),
-    ("central zone |d - d_ref|", |c| c.errors.d),
-    ("total flux |F - F_ref| / F_ref", |c| c.errors.flux_rel),
+    Quantity {
+        title: "central zone xy: RMS |xy - xy_ref|",
+        rms: |r| r.rms_xy,
+        bias: |m| {
+            (m.bias_x.significant() || m.bias_y.significant())
+                .then(|| m.bias_x.value.hypot(m.bias_y.value))
+        },
+    },
+    Quantity {
+        title: "central zone d: RMS |d - d_ref|",
+        rms: |r| r.rms_d,
+        bias: |m| m.bias_d.significant().then(|| m.bias_d.value.abs()),
+    },
+    Quantity {
+        title: "total flux: RMS |F - F_ref| / F_ref",
+        rms: |r| r.rms_flux_rel,
+        bias: |m| {
+            m.bias_flux_rel
+                .significant()
+                .then(|| m.bias_flux_rel.value.abs())
+        },
+    },
 ];
+
+/// Floor for errors of exactly zero on a log axis.
+const FLOOR: f64 = 1e-7;
 
 fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = v
@@ -42,21 +72,108 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo / 1.5, hi * 1.5)
 }
 
-/// Floor for errors of exactly zero on a log axis.
-const FLOOR: f64 = 1e-7;
+/// How every series is told apart: colour by spectral method, dash by phase, marker by bins.
+struct Style {
+    spectral: Vec<&'static str>,
+    bins: Vec<usize>,
+}
+
+impl Style {
+    fn new(rungs: &[Rung]) -> Self {
+        let mut bins: Vec<usize> = rungs.iter().map(|r| r.bins).collect();
+        bins.sort_unstable();
+        bins.dedup();
+        Style {
+            spectral: spectral_axis().iter().map(|s| s.label).collect(),
+            bins,
+        }
+    }
+
+    fn colour(&self, spectral: &str) -> RGBColor {
+        let i = self
+            .spectral
+            .iter()
+            .position(|s| *s == spectral)
+            .unwrap_or(0);
+        PALETTE[i % PALETTE.len()]
+    }
+
+    fn marker(&self, bins: usize) -> usize {
+        self.bins.iter().position(|b| *b == bins).unwrap_or(0)
+    }
+}
+
+/// Dash and gap in pixels of a phase model's line (0: solid).
+fn dash(phase: Phase) -> (u32, u32) {
+    match phase {
+        Phase::MieTable | Phase::Config => (0, 0),
+        Phase::MieHg => (10, 6),
+    }
+}
+
+/// The markers of one series, by kind (a bin count's index).
+fn markers<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    pts: &[(f64, f64)],
+    kind: usize,
+    col: RGBColor,
+) -> Result<(), String> {
+    let (f, line) = (col.filled(), col.stroke_width(2));
+    let at = |p: &(f64, f64)| EmptyElement::at(*p);
+    let r = match kind % 4 {
+        0 => chart
+            .draw_series(pts.iter().map(|p| at(p) + Circle::new((0, 0), 5, f)))
+            .map(|_| ()),
+        1 => chart
+            .draw_series(
+                pts.iter()
+                    .map(|p| at(p) + TriangleMarker::new((0, 0), 6, f)),
+            )
+            .map(|_| ()),
+        2 => chart
+            .draw_series(
+                pts.iter()
+                    .map(|p| at(p) + Rectangle::new([(-4, -4), (4, 4)], f)),
+            )
+            .map(|_| ()),
+        _ => chart
+            .draw_series(pts.iter().map(|p| at(p) + Cross::new((0, 0), 5, line)))
+            .map(|_| ()),
+    };
+    r.map_err(|e| e.to_string())
+}
+
+/// A polyline, dashed where `d` says.
+fn polyline<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    pts: Vec<(f64, f64)>,
+    style: ShapeStyle,
+    (size, gap): (u32, u32),
+) -> Result<(), String> {
+    let r = if size == 0 {
+        chart.draw_series(LineSeries::new(pts, style)).map(|_| ())
+    } else {
+        chart
+            .draw_series(DashedLineSeries::new(pts, size, gap, style))
+            .map(|_| ())
+    };
+    r.map_err(|e| e.to_string())
+}
 
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    cells: &[Cell],
-    methods: &[String],
-    (title, q): Quantity,
-    legend: bool,
+    rungs: &[Rung],
+    methods: &[MethodSummary],
+    style: &Style,
+    q: &Quantity,
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let (t0, t1) = bounds(cells.iter().map(|c| c.figures.wall_s));
-    let (e0, e1) = bounds(cells.iter().map(|c| q(c).max(FLOOR)));
+    let (t0, t1) = bounds(rungs.iter().map(|r| r.wall_s));
+    let biases: Vec<f64> = methods.iter().filter_map(|m| (q.bias)(m)).collect();
+    let errs = rungs.iter().map(|r| (q.rms)(r).max(FLOOR));
+    let (e0, e1) = bounds(errs.chain(biases.iter().copied()));
     let mut chart = ChartBuilder::on(area)
-        .caption(title, (FAMILY, 20))
+        .caption(q.title, (FAMILY, 19))
         .margin(10)
         .x_label_area_size(45)
         .y_label_area_size(70)
@@ -64,8 +181,8 @@ fn panel<DB: DrawingBackend>(
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("wall time (s)")
-        .y_desc("error against the reference")
+        .x_desc("mean wall time of one run (s)")
+        .y_desc("RMS error over the seeds")
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 15))
         .x_labels(6)
@@ -76,96 +193,142 @@ fn panel<DB: DrawingBackend>(
         .light_line_style(RGBColor(240, 240, 240))
         .draw()
         .map_err(err)?;
-    for (i, m) in methods.iter().enumerate() {
-        let mut pts: Vec<(f64, f64, bool)> = cells
-            .iter()
-            .filter(|c| &c.method == m)
-            .map(|c| {
-                (
-                    c.figures.wall_s,
-                    q(c).max(FLOOR),
-                    c.estimator == Estimator::Monochromatic,
-                )
-            })
+    // the t^-1/2 guide through the geometric mean of err * sqrt(t) over the cheapest rungs
+    let first = rungs.iter().map(|r| r.photons).min().unwrap_or(0);
+    let k: Vec<f64> = (rungs.iter().filter(|r| r.photons == first))
+        .map(|r| ((q.rms)(r) * r.wall_s.sqrt()).ln())
+        .filter(|x| x.is_finite())
+        .collect();
+    if !k.is_empty() {
+        let k = (k.iter().sum::<f64>() / k.len() as f64).exp();
+        let guide = (0..=20)
+            .map(|i| t0 * (t1 / t0).powf(i as f64 / 20.0))
+            .map(|t| (t, (k / t.sqrt()).clamp(e0, e1)))
+            .collect();
+        polyline(&mut chart, guide, GREY.stroke_width(2), (6, 6))?;
+    }
+    for m in methods {
+        let col = style.colour(&m.spectral);
+        let mut pts: Vec<(f64, f64)> = (rungs.iter().filter(|r| r.method == m.method))
+            .map(|r| (r.wall_s, (q.rms)(r).max(FLOOR)))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mono = pts.first().is_some_and(|p| p.2);
-        let col = PALETTE[i % PALETTE.len()];
-        let width = if i >= PALETTE.len() { 1 } else { 2 };
-        let line: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
-        let s = chart
-            .draw_series(LineSeries::new(line.clone(), col.stroke_width(width)))
-            .map_err(err)?;
-        if legend {
-            s.label(m.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-            });
-        }
-        if mono {
-            chart
-                .draw_series(
-                    line.iter()
-                        .map(|&p| TriangleMarker::new(p, 5, col.filled()).into_dyn()),
-                )
-                .map_err(err)?;
-        } else {
-            chart
-                .draw_series(
-                    line.iter()
-                        .map(|&p| Circle::new(p, 4, col.filled()).into_dyn()),
-                )
-                .map_err(err)?;
+        polyline(&mut chart, pts.clone(), col.stroke_width(2), dash(m.phase))?;
+        markers(&mut chart, &pts, style.marker(m.bins), col)?;
+        if let Some(b) = (q.bias)(m) {
+            let floor = vec![(t0, b), (t1, b)];
+            polyline(
+                &mut chart,
+                floor,
+                col.mix(0.6).stroke_width(1),
+                dash(m.phase),
+            )?;
         }
     }
-    if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FAMILY, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
+    Ok(())
+}
+
+/// The legend column: colours, line styles, markers, guide and bias floor.
+fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    style: &Style,
+    phases: &[Phase],
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let font = (FAMILY, 15).into_font();
+    let mut y = 60;
+    let text = |s: String, x: i32, y: i32| {
+        area.draw(&Text::new(s, (x, y - 8), font.clone()))
+            .map_err(err)
+    };
+    text("colour: spectral method".into(), 10, y)?;
+    for s in &style.spectral {
+        y += 22;
+        let c = style.colour(s);
+        area.draw(&PathElement::new(vec![(20, y), (50, y)], c.stroke_width(3)))
             .map_err(err)?;
+        text((*s).into(), 60, y)?;
     }
+    y += 34;
+    text("line: phase model".into(), 10, y)?;
+    for &p in phases {
+        y += 22;
+        let (size, _) = dash(p);
+        let line = if size == 0 { "solid" } else { "dashed" };
+        text(format!("{line}: {}", p.label()), 20, y)?;
+    }
+    y += 34;
+    text("marker: spectral bins".into(), 10, y)?;
+    for (i, b) in style.bins.iter().enumerate() {
+        y += 22;
+        let (f, at) = (BLACK.filled(), EmptyElement::at((35, y)));
+        match i % 4 {
+            0 => area.draw(&(at + Circle::new((0, 0), 5, f))),
+            1 => area.draw(&(at + TriangleMarker::new((0, 0), 6, f))),
+            2 => area.draw(&(at + Rectangle::new([(-4, -4), (4, 4)], f))),
+            _ => area.draw(&(at + Cross::new((0, 0), 5, BLACK.stroke_width(2)))),
+        }
+        .map_err(err)?;
+        text(format!("{b} bins"), 60, y)?;
+    }
+    y += 34;
+    area.draw(&PathElement::new(
+        vec![(20, y), (50, y)],
+        GREY.stroke_width(2),
+    ))
+    .map_err(err)?;
+    text("t^-1/2 (noise only)".into(), 60, y)?;
+    y += 22;
+    area.draw(&PathElement::new(
+        vec![(20, y), (50, y)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(err)?;
+    text("bias floor (|z| > 3)".into(), 60, y)?;
     Ok(())
 }
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
-    cells: &[Cell],
+    rungs: &[Rung],
+    methods: &[MethodSummary],
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FAMILY, 22)).map_err(err)?;
-    let mut methods: Vec<String> = Vec::new();
-    for c in cells {
-        if !methods.contains(&c.method) {
-            methods.push(c.method.clone());
-        }
+    let style = Style::new(rungs);
+    let mut phases: Vec<Phase> = methods.iter().map(|m| m.phase).collect();
+    phases.dedup();
+    let (plots, side) = root.split_horizontally(SIZE.0 - LEGEND_W);
+    for (a, q) in plots.split_evenly((1, 3)).iter().zip(&PANELS) {
+        panel(a, rungs, methods, &style, q)?;
     }
-    let areas = root.split_evenly((1, 3));
-    for (i, (a, p)) in areas.iter().zip(PANELS).enumerate() {
-        panel(a, cells, &methods, p, i == 2)?;
-    }
+    legend(&side, &style, &phases)?;
     root.present().map_err(err)?;
     Ok(())
 }
 
 /// Write the chart as `png` and `svg`.
-pub fn write_chart(title: &str, cells: &[Cell], png: &Path, svg: &Path) -> Result<(), Error> {
+pub fn write_chart(
+    title: &str,
+    rungs: &[Rung],
+    methods: &[MethodSummary],
+    png: &Path,
+    svg: &Path,
+) -> Result<(), Error> {
     ensure_font();
     let fail = |p: &Path, e: String| Error::runtime(format!("{}: cannot draw: {e}", p.display()));
     let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        draw(root, title, cells).map_err(|e| fail(png, e))?;
+        draw(root, title, rungs, methods).map_err(|e| fail(png, e))?;
     }
     crate::io::write_atomic(png, &encode_rgb8(SIZE.0, SIZE.1, buf))?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-        draw(root, title, cells).map_err(|e| fail(svg, e))?;
+        draw(root, title, rungs, methods).map_err(|e| fail(svg, e))?;
     }
     crate::io::write_atomic(svg, text.as_bytes())
 }

@@ -27,21 +27,62 @@ impl Phase {
     }
 }
 
+/// One point of the spectral-estimator axis: its label, its estimator and any further
+/// `[run]` edits that select it (a flight option, say).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Spectral {
+    pub label: &'static str,
+    pub estimator: Estimator,
+    #[serde(skip)]
+    pub run: &'static [(&'static str, &'static str)],
+}
+
+/// Every spectral method the study compares. The match is exhaustive: a new `Estimator`
+/// variant does not compile until it has its line, and a method that is an option of an
+/// existing estimator is one more `Spectral` line in its arm.
+pub fn spectral_axis() -> Vec<Spectral> {
+    let line = |estimator: Estimator| -> Vec<Spectral> {
+        let one = |label| Spectral {
+            label,
+            estimator,
+            run: &[],
+        };
+        match estimator {
+            Estimator::Polychromatic => vec![one("poly")],
+            Estimator::Monochromatic => vec![one("mono")],
+        }
+    };
+    [Estimator::Polychromatic, Estimator::Monochromatic]
+        .into_iter()
+        .flat_map(line)
+        .collect()
+}
+
+/// The axis point labelled `label`.
+pub fn spectral(label: &str) -> Option<Spectral> {
+    spectral_axis().into_iter().find(|s| s.label == label)
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Method {
-    pub estimator: Estimator,
+    pub spectral: Spectral,
     pub phase: Phase,
     pub bins: usize,
 }
 
 impl Method {
+    pub fn estimator(&self) -> Estimator {
+        self.spectral.estimator
+    }
+
     /// Short name: `poly-hg-64`, `mono-mie-128`.
     pub fn label(&self) -> String {
-        let e = match self.estimator {
-            Estimator::Polychromatic => "poly",
-            Estimator::Monochromatic => "mono",
-        };
-        format!("{e}-{}-{}", self.phase.label(), self.bins)
+        format!(
+            "{}-{}-{}",
+            self.spectral.label,
+            self.phase.label(),
+            self.bins
+        )
     }
 
     /// Edit a config tree into this method, with `photons` and `seed`.
@@ -53,11 +94,13 @@ impl Method {
                 .unwrap_or_default()
         };
         let mut run = sub(tree, "run");
-        let est = match self.estimator {
-            Estimator::Polychromatic => "polychromatic",
-            Estimator::Monochromatic => "monochromatic",
-        };
+        // the config's own spelling of the estimator (serde's)
+        let est = serde_json::to_value(self.estimator()).expect("an estimator serialises");
+        let est = est.as_str().expect("estimators serialise as names");
         run.insert("estimator".into(), est.into());
+        for (k, v) in self.spectral.run {
+            run.insert((*k).into(), (*v).into());
+        }
         run.insert("photons".into(), (photons as i64).into());
         run.insert("seed".into(), (seed as i64).into());
         tree.insert("run".into(), run.into());
@@ -93,7 +136,7 @@ mod tests {
         )
         .unwrap();
         let m = Method {
-            estimator: Estimator::Monochromatic,
+            spectral: spectral("mono").unwrap(),
             phase: Phase::MieHg,
             bins: 32,
         };
@@ -105,5 +148,20 @@ mod tests {
         let p = &t["body"]["cap"]["phosphor"];
         assert_eq!(p["phase"].as_str(), Some("hg"));
         assert!(p.get("g").is_none());
+    }
+
+    #[test]
+    fn axis_labels_are_unique_and_every_estimator_is_on_it() {
+        let axis = spectral_axis();
+        for (i, a) in axis.iter().enumerate() {
+            assert!(
+                axis[i + 1..].iter().all(|b| b.label != a.label),
+                "{}",
+                a.label
+            );
+        }
+        for e in [Estimator::Polychromatic, Estimator::Monochromatic] {
+            assert!(axis.iter().any(|s| s.estimator == e && s.run.is_empty()));
+        }
     }
 }

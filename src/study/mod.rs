@@ -1,22 +1,25 @@
-//! Speed against accuracy (`fluoray study`): a grid of methods (estimator x phase function
-//! x spectral bins) on one scene, each traced on a doubling ladder of photon counts. Every
-//! cell records its wall time and the error of the central zone's xy and d and of the
-//! total luminous flux against a high-count reference (the finest method, run once and
-//! cached in the output directory), and its figures of merit FOM = 1 / (se^2 t), se the
-//! jackknife standard error of the tallies (`FigureGroups::derived`). Per method the FOM is
-//! the geometric mean over the ladder's rungs, and the systematic error is the
-//! inverse-variance mean over the rungs minus the reference, with its standard error, so
-//! that bias (coarse bins, HG instead of Mie) is told apart from noise.
+//! Speed against accuracy (`fluoray study`): a grid of methods (spectral method x phase
+//! function x spectral bins) on one scene, each traced on a doubling ladder of photon
+//! counts, every rung with several independent seeds. Every cell records its wall time and
+//! the error of the central zone's xy and d and of the total luminous flux against a
+//! high-count reference (the finest method, run once and cached in the output directory).
+//! Per rung (`spread`) the root-mean-square error over the seeds is what the chart shows,
+//! and the seeds' spread sigma gives FOM = 1 / (sigma^2 t); per method the FOM is the
+//! geometric mean over the rungs, as ratios to the polychromatic and monochromatic
+//! baselines, and the systematic error is the inverse-variance mean over every cell minus
+//! the reference, with its standard error, so that bias (coarse bins, HG instead of Mie) is
+//! told apart from noise.
 
 pub mod chart;
 pub mod measure;
 pub mod method;
 pub mod reference;
 pub mod run;
+pub mod spread;
 pub mod table;
 
 pub use measure::{errors, measure, Errors, Figures, Value};
-pub use method::{Method, Phase};
+pub use method::{spectral_axis, Method, Phase, Spectral};
 pub use run::{run, StudyReport, StudyRequest};
 
 use crate::config::{load_config_text, Estimator};
@@ -34,6 +37,8 @@ pub struct Plan {
     pub reference: Method,
     pub reference_photons: u64,
     pub reference_seed: u64,
+    /// Independent seeds per rung.
+    pub seeds: usize,
     pub threads: usize,
     /// Why the phase axis is what it is (e.g. Mie optics not available in this build).
     pub phase_note: Option<String>,
@@ -75,7 +80,7 @@ impl Base {
     /// optics build, else the config's own phase function (with the reason).
     pub fn phase_axis(&self) -> (Vec<Phase>, Option<String>) {
         let probe = Method {
-            estimator: Estimator::Polychromatic,
+            spectral: method::spectral("poly").expect("the polychromatic estimator"),
             phase: Phase::MieTable,
             bins: 16,
         };
@@ -114,9 +119,13 @@ pub fn ladder(base: u64, rungs: usize) -> Option<Vec<u64>> {
 #[derive(Clone, Debug, Serialize)]
 pub struct Cell {
     pub method: String,
+    /// The spectral method's label.
+    pub spectral: String,
     pub estimator: Estimator,
     pub phase: Phase,
     pub bins: usize,
+    /// Index of the cell's rung on the ladder.
+    pub rung: usize,
     pub seed: u64,
     pub figures: Figures,
     pub errors: Errors,
@@ -167,16 +176,18 @@ impl Bias {
 #[derive(Clone, Debug, Serialize)]
 pub struct MethodSummary {
     pub method: String,
+    pub spectral: String,
     pub estimator: Estimator,
     pub phase: Phase,
     pub bins: usize,
+    /// 1 / (sigma^2 t) from the seeds' spread, geometric mean over the rungs, 1/s.
     pub fom_xy: f64,
     pub fom_d: f64,
     pub fom_flux: f64,
-    /// FOMs relative to the baseline method.
-    pub fom_xy_ratio: f64,
-    pub fom_d_ratio: f64,
-    pub fom_flux_ratio: f64,
+    /// FOMs over the polychromatic baseline's (xy, d, flux).
+    pub over_poly: [f64; 3],
+    /// FOMs over the monochromatic baseline's (xy, d, flux).
+    pub over_mono: [f64; 3],
     pub bias_x: Bias,
     pub bias_y: Bias,
     pub bias_d: Bias,
@@ -194,6 +205,10 @@ impl MethodSummary {
             .iter()
             .any(Bias::significant)
     }
+
+    fn foms(&self) -> [f64; 3] {
+        [self.fom_xy, self.fom_d, self.fom_flux]
+    }
 }
 
 fn geo_mean(v: impl Iterator<Item = f64>) -> f64 {
@@ -205,60 +220,82 @@ fn geo_mean(v: impl Iterator<Item = f64>) -> f64 {
     (s / n).exp()
 }
 
-/// Summaries of every method, FOM ratios against `baseline`.
+/// The summary of method `m` from its `cells` and `rungs`.
+fn summarise(
+    m: &Method,
+    cells: &[&Cell],
+    rungs: &[&spread::Rung],
+    reference: &Figures,
+) -> MethodSummary {
+    let flux_rel = |f: &Figures| Value {
+        value: f.flux_lm.value / reference.flux_lm.value,
+        std_error: f.flux_lm.std_error / reference.flux_lm.value,
+    };
+    let mut warnings: Vec<String> = (cells.iter())
+        .flat_map(|c| c.figures.warnings.iter().cloned())
+        .collect();
+    warnings.sort();
+    warnings.dedup();
+    let pool = |f: fn(&Figures) -> Value| pooled(cells.iter().map(|c| f(&c.figures)));
+    MethodSummary {
+        method: m.label(),
+        spectral: m.spectral.label.to_string(),
+        estimator: m.estimator(),
+        phase: m.phase,
+        bins: m.bins,
+        fom_xy: geo_mean(rungs.iter().map(|r| r.fom_xy)),
+        fom_d: geo_mean(rungs.iter().map(|r| r.fom_d)),
+        fom_flux: geo_mean(rungs.iter().map(|r| r.fom_flux)),
+        over_poly: [f64::NAN; 3],
+        over_mono: [f64::NAN; 3],
+        bias_x: Bias::of(pool(|f| f.x), reference.x),
+        bias_y: Bias::of(pool(|f| f.y), reference.y),
+        bias_d: Bias::of(pool(|f| f.d), reference.d),
+        bias_flux_rel: Bias::of(
+            pooled(cells.iter().map(|c| flux_rel(&c.figures))),
+            flux_rel(reference),
+        ),
+        photons_per_s: mean_of(
+            cells
+                .iter()
+                .map(|c| c.figures.photons as f64 / c.figures.wall_s),
+        ),
+        warnings,
+    }
+}
+
+fn mean_of(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    s / n.max(1) as f64
+}
+
+/// Summaries of every method, FOM ratios against the `baselines` (polychromatic,
+/// monochromatic; a ratio is NaN where its baseline is not in the grid).
 pub fn summarise_methods(
     methods: &[Method],
     cells: &[Cell],
+    rungs: &[spread::Rung],
     reference: &Figures,
-    baseline: &Method,
+    baselines: [&Method; 2],
 ) -> Vec<MethodSummary> {
     let mut out: Vec<MethodSummary> = methods
         .iter()
         .map(|m| {
             let label = m.label();
             let cs: Vec<&Cell> = cells.iter().filter(|c| c.method == label).collect();
-            let flux_rel = |f: &Figures| Value {
-                value: f.flux_lm.value / reference.flux_lm.value,
-                std_error: f.flux_lm.std_error / reference.flux_lm.value,
-            };
-            let ref_rel = flux_rel(reference);
-            let mut warnings: Vec<String> = cs
-                .iter()
-                .flat_map(|c| c.figures.warnings.iter().cloned())
-                .collect();
-            warnings.sort();
-            warnings.dedup();
-            MethodSummary {
-                method: label,
-                estimator: m.estimator,
-                phase: m.phase,
-                bins: m.bins,
-                fom_xy: geo_mean(cs.iter().map(|c| c.errors.fom_xy)),
-                fom_d: geo_mean(cs.iter().map(|c| c.errors.fom_d)),
-                fom_flux: geo_mean(cs.iter().map(|c| c.errors.fom_flux)),
-                fom_xy_ratio: f64::NAN,
-                fom_d_ratio: f64::NAN,
-                fom_flux_ratio: f64::NAN,
-                bias_x: Bias::of(pooled(cs.iter().map(|c| c.figures.x)), reference.x),
-                bias_y: Bias::of(pooled(cs.iter().map(|c| c.figures.y)), reference.y),
-                bias_d: Bias::of(pooled(cs.iter().map(|c| c.figures.d)), reference.d),
-                bias_flux_rel: Bias::of(pooled(cs.iter().map(|c| flux_rel(&c.figures))), ref_rel),
-                photons_per_s: cs
-                    .iter()
-                    .map(|c| c.figures.photons as f64 / c.figures.wall_s)
-                    .sum::<f64>()
-                    / cs.len().max(1) as f64,
-                warnings,
-            }
+            let rs: Vec<&spread::Rung> = rungs.iter().filter(|r| r.method == label).collect();
+            summarise(m, &cs, &rs, reference)
         })
         .collect();
-    let base = out.iter().find(|s| s.method == baseline.label()).cloned();
-    if let Some(b) = base {
-        for s in &mut out {
-            s.fom_xy_ratio = s.fom_xy / b.fom_xy;
-            s.fom_d_ratio = s.fom_d / b.fom_d;
-            s.fom_flux_ratio = s.fom_flux / b.fom_flux;
-        }
+    let fom_of = |b: &Method| out.iter().find(|s| s.method == b.label()).map(|s| s.foms());
+    let (poly, mono) = (fom_of(baselines[0]), fom_of(baselines[1]));
+    let ratio = |a: [f64; 3], b: Option<[f64; 3]>| match b {
+        Some(b) => [a[0] / b[0], a[1] / b[1], a[2] / b[2]],
+        None => [f64::NAN; 3],
+    };
+    for s in &mut out {
+        s.over_poly = ratio(s.foms(), poly);
+        s.over_mono = ratio(s.foms(), mono);
     }
     out
 }
@@ -277,6 +314,13 @@ pub fn winner(summaries: &[MethodSummary]) -> Option<&MethodSummary> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn geometric_mean_skips_what_is_not_a_positive_number() {
+        let g = geo_mean([2.0, 8.0, f64::NAN, 0.0, f64::INFINITY].into_iter());
+        assert!((g - 4.0).abs() < 1e-12);
+        assert!((mean_of([1.0, 2.0, 6.0].into_iter()) - 3.0).abs() < 1e-15);
+    }
 
     #[test]
     fn pooled_mean_and_bias() {

@@ -1,10 +1,12 @@
-//! The study's tables: `study.csv` (one row per cell) and the markdown tables of figure-of-
-//! merit ratios and systematic errors per method (`fom.md`, also printed).
+//! The study's tables: `study.csv` (one row per cell), `rungs.csv` (one row per method and
+//! rung, over its seeds) and the markdown tables of figures of merit and systematic errors
+//! per method (`fom.md`, also printed).
 
+use super::spread::Rung;
 use super::{Bias, Cell, MethodSummary};
 use std::fmt::Write;
 
-pub const CSV_HEADER: &str = "method,estimator,phase,bins,photons,seed,wall_s,photons_per_s,\
+pub const CSV_HEADER: &str = "method,estimator,phase,bins,rung,photons,seed,wall_s,photons_per_s,\
 x,x_se,y,y_se,d,d_se,flux_lm,flux_lm_se,err_xy,err_d,err_flux_rel,fom_xy,fom_d,fom_flux,warnings";
 
 pub fn csv(cells: &[Cell]) -> String {
@@ -15,11 +17,12 @@ pub fn csv(cells: &[Cell]) -> String {
         let e = &c.errors;
         let _ = writeln!(
             s,
-            "{},{:?},{},{},{},{},{:.4},{:.4e},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{}",
+            "{},{:?},{},{},{},{},{},{:.4},{:.4e},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{}",
             c.method,
             c.estimator,
             c.phase.label(),
             c.bins,
+            c.rung,
             f.photons,
             c.seed,
             f.wall_s,
@@ -44,6 +47,38 @@ pub fn csv(cells: &[Cell]) -> String {
     s
 }
 
+pub const RUNGS_HEADER: &str = "method,spectral,phase,bins,photons,seeds,wall_s,\
+rms_xy,rms_d,rms_flux_rel,sigma_xy,sigma_d,sigma_flux_rel,fom_xy,fom_d,fom_flux";
+
+/// One row per method and rung.
+pub fn rungs_csv(rungs: &[Rung]) -> String {
+    let mut s = String::from(RUNGS_HEADER);
+    s.push('\n');
+    for r in rungs {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{:.4},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e}",
+            r.method,
+            r.spectral,
+            r.phase.label(),
+            r.bins,
+            r.photons,
+            r.seeds,
+            r.wall_s,
+            r.rms_xy,
+            r.rms_d,
+            r.rms_flux_rel,
+            r.sigma_xy,
+            r.sigma_d,
+            r.sigma_flux_rel,
+            r.fom_xy,
+            r.fom_d,
+            r.fom_flux
+        );
+    }
+    s
+}
+
 fn bias(b: &Bias, scale: f64, digits: usize) -> String {
     let mark = if b.significant() { " **" } else { "" };
     format!(
@@ -55,29 +90,43 @@ fn bias(b: &Bias, scale: f64, digits: usize) -> String {
     )
 }
 
-/// FOM ratios against `baseline`, then systematic errors against the reference.
-pub fn markdown(summaries: &[MethodSummary], baseline: &str) -> String {
+/// FOMs and their ratios to the `baselines` (polychromatic, monochromatic), then
+/// systematic errors against the reference.
+pub fn markdown(summaries: &[MethodSummary], baselines: &[String; 2]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Figures of merit 1 / (se^2 t) (se: jackknife standard error; t: wall time; geometric \
-         mean over the ladder), as ratios to `{baseline}`:\n"
+        "Figures of merit FOM = 1 / (sigma^2 t), 1/s (sigma: spread of the independent seeds \
+         of a rung; t: mean wall time of one run; geometric mean over the ladder), for the \
+         central zone's xy and d and the relative total flux, with ratios to the polychromatic \
+         baseline `{}` and the monochromatic baseline `{}`:\n",
+        baselines[0], baselines[1]
     );
     let _ = writeln!(
         s,
-        "| method | photons/s | FOM xy | xy ratio | d ratio | flux ratio | warnings |"
+        "| method | photons/s | FOM xy | FOM d | FOM flux | xy / poly | d / poly | flux / poly \
+         | xy / mono | d / mono | flux / mono | warnings |"
     );
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(
+        s,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
     for m in summaries {
+        let (p, q) = (m.over_poly, m.over_mono);
         let _ = writeln!(
             s,
-            "| {} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.2} | {} |",
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
             m.method,
             m.photons_per_s,
             m.fom_xy,
-            m.fom_xy_ratio,
-            m.fom_d_ratio,
-            m.fom_flux_ratio,
+            m.fom_d,
+            m.fom_flux,
+            p[0],
+            p[1],
+            p[2],
+            q[0],
+            q[1],
+            q[2],
             m.warnings.join(", ")
         );
     }
