@@ -300,19 +300,25 @@ fn signalled_in_a_batch(out: &Path, photons: u64, extra: &[&str], signal: &str) 
 #[test]
 fn sigterm_inside_a_batch_discards_it_and_resume_stays_exact() {
     let d = tempfile::tempdir().unwrap();
-    let photons = 65_536u64;
+    // 4 batches: the streaming pipeline starts batch b + 1 while b's tail runs, so the
+    // batches done at the signal are a whole prefix, not always exactly the first
+    let photons = 131_072u64;
     let out = d.path().join("cut");
     let o = signalled_in_a_batch(&out, photons, &[], "-TERM");
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{err}");
-    assert!(
-        err.contains(&format!("32768 of {photons} photons")),
-        "{err}"
-    );
     let tally = out.join("led_white.tally");
     let f = TallyFile::read(&tally).unwrap();
-    assert_eq!(f.tally.photons, 32_768, "only the first, whole batch");
-    assert_eq!(f.tally.batch_ranges, vec![(0, 1)]);
+    let done = f.tally.photons;
+    assert!(
+        done % 32_768 == 0 && (32_768..photons).contains(&done),
+        "whole batches, not all: {done}"
+    );
+    assert!(
+        err.contains(&format!("{done} of {photons} photons")),
+        "{err}"
+    );
+    assert_eq!(f.tally.batch_ranges, vec![(0, done / 32_768)]);
     let args = ["--threads", "1", "--set", "run.batch_size=32768"];
     let full = digest(&ok(run(&d.path().join("full"), photons, &args)));
     let resumed = ok(run(
