@@ -311,7 +311,7 @@ fn sigterm_inside_a_batch_discards_it_and_resume_stays_exact() {
     let f = TallyFile::read(&tally).unwrap();
     let done = f.tally.photons;
     assert!(
-        done % 32_768 == 0 && (32_768..photons).contains(&done),
+        done.is_multiple_of(32_768) && (32_768..photons).contains(&done),
         "whole batches, not all: {done}"
     );
     assert!(
