@@ -174,6 +174,16 @@ pub struct SourceConfig {
     /// Luminous flux, lm (683 lm/W weighted by V(lambda)).
     #[serde(default)]
     pub luminous_flux_lm: Option<f64>,
+    /// Or a photon flux, photons/s (converted with lambda / (h c) over the spectrum).
+    #[serde(default)]
+    pub photon_flux_per_s: Option<f64>,
+    /// Collimated source: radius of a disc, mm (instead of `size_mm`).
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+    /// Collimated source: half-angle of a cone about `direction`, degrees, filled uniformly
+    /// in solid angle (default 0: one direction).
+    #[serde(default)]
+    pub spread_deg: Option<f64>,
     /// Relative spectral power density (W/nm up to scale).
     pub spectrum: SpectrumConfig,
 }
@@ -187,6 +197,9 @@ pub enum SourceKind {
     Pencil,
     /// Isotropic point emitter.
     Point,
+    /// Collimated light crossing a rectangle (`size_mm`) or disc (`radius_mm`) in the plane
+    /// z = `position_mm[2]`, uniform over it, in one `direction` (or a cone of `spread_deg`).
+    Collimated,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

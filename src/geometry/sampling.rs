@@ -46,6 +46,40 @@ pub fn sample_isotropic(rng: &mut BatchRng) -> DVec3 {
     DVec3::new(r * cos_phi, r * sin_phi, z)
 }
 
+/// A direction uniform in solid angle within the cone of half-angle `acos(cos_max)` about
+/// the unit `axis` (a collimated source with a spread): the solid angle below polar angle
+/// theta is 2 pi (1 - cos theta), so `cos_theta` is uniform on [cos_max, 1]. Density
+/// `1 / (2 pi (1 - cos_max))` per steradian inside the cone; `cos_max = 1` is the axis itself
+/// (no random numbers drawn).
+#[inline]
+pub fn sample_cone(axis: DVec3, cos_max: f64, rng: &mut BatchRng) -> DVec3 {
+    if cos_max >= 1.0 {
+        return axis;
+    }
+    let cos_theta = 1.0 - rng.uniform() * (1.0 - cos_max);
+    let phi = 2.0 * PI * rng.uniform();
+    rotate_to(axis, cos_theta, phi)
+}
+
+/// Density per steradian of [`sample_cone`] at polar cosine `cos_theta` from its axis.
+#[inline]
+pub fn cone_pdf_cos(cos_theta: f64, cos_max: f64) -> f64 {
+    if cos_theta >= cos_max && cos_max < 1.0 {
+        1.0 / (2.0 * PI * (1.0 - cos_max))
+    } else {
+        0.0
+    }
+}
+
+/// A point uniform on the disc of radius `radius` (mm) about the origin of the xy plane:
+/// the area within radius r is pi r^2, so `r = R sqrt(u)`; density `1 / (pi R^2)`.
+#[inline]
+pub fn sample_disc(radius: f64, rng: &mut BatchRng) -> (f64, f64) {
+    let r = radius * rng.uniform().sqrt();
+    let (sin_phi, cos_phi) = (2.0 * PI * rng.uniform()).sin_cos();
+    (r * cos_phi, r * sin_phi)
+}
+
 /// A free path length (mm) in a homogeneous medium with interaction coefficient `mu_per_mm`
 /// (1/mm): by Beer-Lambert the survival probability is `exp(-mu s)`, so inverting the CDF
 /// `1 - exp(-mu s)` gives `s = -ln(u) / mu` with `u` in (0, 1] (finite for every draw).
@@ -145,6 +179,60 @@ mod tests {
         let exp = histogram_expected_from_cdf(&edges, |p| p / (2.0 * PI), N as f64);
         let r = chi2_test(&obs, &exp, 5.0, ALPHA, 2);
         println!("isotropic azimuth: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+    }
+
+    #[test]
+    fn cone_is_uniform_in_solid_angle() {
+        // half-angle 20 degrees about a tilted axis; two chi-square tests: Sidak over 2
+        let axis = DVec3::new(0.2, 0.4, -0.9).normalize();
+        let cos_max = 20f64.to_radians().cos();
+        let mut rng = BatchRng::from_seed(404);
+        let dirs: Vec<DVec3> = (0..N)
+            .map(|_| sample_cone(axis, cos_max, &mut rng))
+            .collect();
+        assert!(dirs
+            .iter()
+            .all(|d| (d.length() - 1.0).abs() < 1e-12 && d.dot(axis) >= cos_max - 1e-12));
+        // the CDF of cos theta from the pdf: 2 pi int_c^1 pdf = (1 - c) / (1 - cos_max)
+        let edges = uniform_edges(cos_max, 1.0, 40);
+        let obs = histogram(dirs.iter().map(|d| d.dot(axis)), &edges);
+        let pdf = cone_pdf_cos(0.99, cos_max);
+        let exp = histogram_expected_from_cdf(&edges, |c| 2.0 * PI * pdf * (c - cos_max), N as f64);
+        let r = chi2_test(&obs, &exp, 5.0, ALPHA, 2);
+        println!("cone cos_theta: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+        let edges = uniform_edges(0.0, 2.0 * PI, 36);
+        let obs = histogram(dirs.iter().map(|&d| azimuth(d, axis)), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |p| p / (2.0 * PI), N as f64);
+        let r = chi2_test(&obs, &exp, 5.0, ALPHA, 2);
+        println!("cone azimuth: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+        assert_eq!(cone_pdf_cos(cos_max - 1e-9, cos_max), 0.0);
+        // no spread: the axis itself
+        assert_eq!(sample_cone(axis, 1.0, &mut rng), axis);
+    }
+
+    #[test]
+    fn disc_points_are_uniform_in_area() {
+        // r^2 uniform on [0, R^2], azimuth uniform: Sidak over 2
+        let radius = 3.0;
+        let mut rng = BatchRng::from_seed(505);
+        let pts: Vec<(f64, f64)> = (0..N).map(|_| sample_disc(radius, &mut rng)).collect();
+        let edges = uniform_edges(0.0, radius, 30);
+        let obs = histogram(pts.iter().map(|p| p.0.hypot(p.1)), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |r| (r / radius).powi(2), N as f64);
+        let r = chi2_test(&obs, &exp, 5.0, ALPHA, 2);
+        println!("disc radius: p = {:.4}", r.p_value);
+        assert!(r.passed, "{}", r.table);
+        let edges = uniform_edges(0.0, 2.0 * PI, 36);
+        let obs = histogram(
+            pts.iter().map(|p| p.1.atan2(p.0).rem_euclid(2.0 * PI)),
+            &edges,
+        );
+        let exp = histogram_expected_from_cdf(&edges, |p| p / (2.0 * PI), N as f64);
+        let r = chi2_test(&obs, &exp, 5.0, ALPHA, 2);
+        println!("disc azimuth: p = {:.4}", r.p_value);
         assert!(r.passed, "{}", r.table);
     }
 

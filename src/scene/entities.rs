@@ -96,7 +96,7 @@ pub fn surfaces_inside_bodies(world: &hecs::World) -> Vec<(String, String)> {
 
 fn origin(shape: &SourceShape) -> DVec3 {
     match *shape {
-        SourceShape::Rectangle { centre, .. } => centre,
+        SourceShape::Rectangle { centre, .. } | SourceShape::Collimated { centre, .. } => centre,
         SourceShape::Pencil { origin, .. } | SourceShape::Point { origin } => origin,
     }
 }

@@ -23,7 +23,7 @@ pub mod yields;
 
 pub use build::build_scene;
 pub use load::load;
-pub use source::{Source, SourceShape};
+pub use source::{CollimatedArea, Source, SourceShape};
 pub use surface::OpaqueSurface;
 
 use crate::colour::BinnedCmf;

@@ -2,10 +2,10 @@
 //! a spectrum; every packet carries (total power) / (packets in the run).
 
 use crate::config::Estimator;
-use crate::geometry::sampling::{sample_isotropic, sample_lambertian};
+use crate::geometry::sampling::{sample_cone, sample_disc, sample_isotropic, sample_lambertian};
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
-use crate::scene::{Scene, SourceShape};
+use crate::scene::{CollimatedArea, Scene, SourceShape};
 use crate::tally::LedgerTerm;
 use glam::DVec3;
 
@@ -63,6 +63,22 @@ fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usiz
         }
         SourceShape::Pencil { origin, direction } => (origin, direction),
         SourceShape::Point { origin } => (origin, sample_isotropic(rng)),
+        SourceShape::Collimated {
+            centre,
+            area,
+            direction,
+            cos_spread,
+        } => {
+            let (x, y) = match area {
+                CollimatedArea::Rectangle { half } => {
+                    let (a, b) = (rng.uniform(), rng.uniform());
+                    ((2.0 * a - 1.0) * half[0], (2.0 * b - 1.0) * half[1])
+                }
+                CollimatedArea::Disc { radius_mm } => sample_disc(radius_mm, rng),
+            };
+            let p = centre + DVec3::new(x, y, 0.0);
+            (p, sample_cone(direction, cos_spread, rng))
+        }
     };
     let bin = if scene.run.estimator == Estimator::Monochromatic {
         let u = rng.uniform();
@@ -169,6 +185,76 @@ spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
             let exp = histogram_expected_from_cdf(&edges, |u| (u + half) / (2.0 * half), n as f64);
             let r = chi2_test(&obs, &exp, 5.0, 0.01, 3);
             assert!(r.passed, "position\n{}", r.table);
+        }
+    }
+
+    #[test]
+    fn collimated_sources_are_uniform_over_their_area_and_cone() {
+        // a disc with a 15-degree cone about a tilted direction, and a rectangle with one
+        // direction; five chi-square tests in this function: Sidak over 5
+        let base = r#"
+[grid]
+lo_nm = 500.0
+hi_nm = 520.0
+bins = 2
+[source.sun]
+kind = "collimated"
+position_mm = [1.0, -2.0, 3.0]
+direction = [0.3, 0.0, -1.0]
+photon_flux_per_s = 1e18
+spectrum = 1.0
+"#;
+        let scene = scene_from_toml(&format!("{base}radius_mm = 2.0\nspread_deg = 15.0\n"));
+        let axis = DVec3::new(0.3, 0.0, -1.0).normalize();
+        let cos_max = 15f64.to_radians().cos();
+        let n = 200_000;
+        let (mut r2, mut cos, mut az) = (Vec::new(), Vec::new(), Vec::new());
+        let (t, b) = crate::geometry::frame::orthonormal_basis(axis);
+        emit_many(&scene, n, 35, |batch| {
+            for i in 0..batch.len() {
+                let (p, d) = (batch.pos[i], batch.dir[i]);
+                assert_eq!(p.z, 3.0);
+                r2.push(((p.x - 1.0).powi(2) + (p.y + 2.0).powi(2)) / 4.0);
+                cos.push(d.dot(axis));
+                az.push(d.dot(b).atan2(d.dot(t)).rem_euclid(std::f64::consts::TAU));
+            }
+        });
+        let unit: Vec<f64> = (0..=40).map(|i| i as f64 / 40.0).collect();
+        let obs = histogram(r2.into_iter(), &unit);
+        let exp = histogram_expected_from_cdf(&unit, |u| u, n as f64);
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 5);
+        assert!(r.passed, "disc r^2\n{}", r.table);
+        let edges: Vec<f64> = unit.iter().map(|u| cos_max + u * (1.0 - cos_max)).collect();
+        let obs = histogram(cos.into_iter(), &edges);
+        let exp =
+            histogram_expected_from_cdf(&edges, |c| (c - cos_max) / (1.0 - cos_max), n as f64);
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 5);
+        assert!(r.passed, "cone cos theta\n{}", r.table);
+        let edges: Vec<f64> = unit.iter().map(|u| u * std::f64::consts::TAU).collect();
+        let obs = histogram(az.into_iter(), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |a| a / std::f64::consts::TAU, n as f64);
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 5);
+        assert!(r.passed, "cone azimuth\n{}", r.table);
+        // power from the photon flux: 1e18 photons/s at 505 and 515 nm, half each
+        let mean_nm = 510.0;
+        let expect_w = 1e18 * crate::constants::HC_W_S_NM / mean_nm;
+        assert!((scene.sources[0].power_w / expect_w - 1.0).abs() < 1e-12);
+
+        let scene = scene_from_toml(&format!("{base}size_mm = [4.0, 1.0]\n"));
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        emit_many(&scene, n, 36, |batch| {
+            for i in 0..batch.len() {
+                assert_eq!(batch.dir[i], axis);
+                x.push(batch.pos[i].x - 1.0);
+                y.push(batch.pos[i].y + 2.0);
+            }
+        });
+        for (v, half) in [(x, 2.0), (y, 0.5)] {
+            let edges: Vec<f64> = unit.iter().map(|u| (2.0 * u - 1.0) * half).collect();
+            let obs = histogram(v.into_iter(), &edges);
+            let exp = histogram_expected_from_cdf(&edges, |u| (u + half) / (2.0 * half), n as f64);
+            let r = chi2_test(&obs, &exp, 5.0, 0.01, 5);
+            assert!(r.passed, "rectangle position\n{}", r.table);
         }
     }
 
