@@ -127,6 +127,11 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary) {
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
         );
     }
+    for (name, l) in &summary.lsc {
+        for line in crate::report::lsc::describe(name, l) {
+            eprintln!("{line}");
+        }
+    }
     for w in &summary.warnings {
         eprintln!("{w}");
     }

@@ -474,6 +474,9 @@ pub enum DetectorKind {
     /// part (never scattered: specular reflection, unscattered transmission) and its
     /// diffuse part separately.
     EscapeHemisphere,
+    /// Spectra, power and photon counts leaving each face of a box (+x, -x, +y, -y, top,
+    /// bottom), direct and diffuse apart.
+    BoxFaces,
 }
 
 /// A body face as written; the build converts it to `geometry::Face`.

@@ -33,8 +33,8 @@ fn finite_or_empty(v: f64, f: impl Fn(f64) -> String) -> String {
 }
 
 /// spectra.csv: per bin, power (W) emitted, escaped, escaped direct, per surface spectrum
-/// detector, and the direct and diffuse parts of escape_hemisphere detectors, each with
-/// `_se`.
+/// detector, and the direct and diffuse parts of escape_hemisphere detectors and of each
+/// face of box_faces detectors, each with `_se`.
 pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Error> {
     let nb = scene.grid.bins;
     let mut cols: Vec<(String, usize)> = vec![
@@ -50,6 +50,13 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
             DetectorSpec::EscapeHemisphere { .. } => {
                 cols.push((format!("{}_direct_w", d.name), d.first_block));
                 cols.push((format!("{}_diffuse_w", d.name), d.first_block + 1));
+            }
+            DetectorSpec::BoxFaces { .. } => {
+                for (f, face) in crate::tally::layout::BOX_FACES.iter().enumerate() {
+                    let b = d.first_block + 2 * f;
+                    cols.push((format!("{}_{face}_direct_w", d.name), b));
+                    cols.push((format!("{}_{face}_diffuse_w", d.name), b + 1));
+                }
             }
             _ => {}
         }

@@ -5,6 +5,7 @@ pub mod csv;
 pub mod font;
 pub mod from_tally;
 pub mod lighting;
+pub mod lsc;
 pub mod map_image;
 pub mod profile;
 pub mod summary;
@@ -67,7 +68,8 @@ pub fn write_outputs_of(
                 )?;
             }
             crate::tally::DetectorSpec::SurfaceSpectrum { .. }
-            | crate::tally::DetectorSpec::EscapeHemisphere { .. } => {}
+            | crate::tally::DetectorSpec::EscapeHemisphere { .. }
+            | crate::tally::DetectorSpec::BoxFaces { .. } => {}
         }
     }
     let json = serde_json::to_vec_pretty(&summary).map_err(|e| Error::runtime(e.to_string()))?;

@@ -46,6 +46,9 @@ pub struct Summary {
     pub photon_number: PhotonNumber,
     pub colour: ColourSummary,
     pub detectors: BTreeMap<String, DetectorSummary>,
+    /// Per box_faces detector: the figures of a luminescent solar concentrator.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub lsc: BTreeMap<String, super::lsc::LscFigures>,
     /// Every figure (built-in blocks, detectors, their direct/diffuse parts and angle bins,
     /// the central zone): power, flux and chromaticity, each with its standard error.
     pub figures: BTreeMap<String, FigureColour>,
@@ -237,6 +240,7 @@ pub fn summarise_with(
             crate::tally::DetectorSpec::SurfaceSpectrum { .. } => "surface_spectrum",
             crate::tally::DetectorSpec::EscapeAngle { .. } => "escape_angle",
             crate::tally::DetectorSpec::EscapeHemisphere { .. } => "escape_hemisphere",
+            crate::tally::DetectorSpec::BoxFaces { .. } => "box_faces",
         };
         detectors.insert(
             d.name.clone(),
@@ -316,11 +320,14 @@ pub fn summarise_with(
             lighting: Some(super::lighting::lighting(scene, t)),
         },
         detectors,
+        lsc: super::lsc::lsc_figures(scene, t),
+        // photon figures are in `lsc` as photon rates, not here as powers
         figures: scene
             .figures
             .names
             .iter()
             .enumerate()
+            .filter(|(f, _)| !scene.figures.photon_equivalent[*f])
             .filter_map(|(f, name)| Some((name.clone(), figure_colour(t, f)?)))
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,

@@ -7,7 +7,9 @@
 
 use crate::photon::{ExitBatch, ExitKind};
 use crate::scene::Scene;
-use crate::tally::layout::{Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::layout::{
+    box_face_index, Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT,
+};
 use crate::tally::{BatchTally, DetectorSpec, RunTally, COMPONENTS};
 
 /// Bin a whole batch (its records ordered by `ExitBatch::order_by_photon`) block by block
@@ -75,6 +77,17 @@ fn bin_record(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally
                         let p = exits.pos[r];
                         tally.add(d.first_block + grid.pixel_of(p.x, p.y), row);
                     }
+                    DetectorSpec::BoxFaces {
+                        body: b,
+                        x0,
+                        x1,
+                        y0,
+                        y1,
+                    } if b == body => {
+                        let p = exits.pos[r];
+                        let f = box_face_index(face, p.x, p.y, [x0, x1, y0, y1]);
+                        tally.add(d.first_block + 2 * f + exits.diffuse[r] as usize, row);
+                    }
                     _ => {}
                 }
             }
@@ -115,8 +128,21 @@ fn close_block(
             v[2] += p * cmf.ybar[k];
             v[3] += p * cmf.zbar[k];
         }
+        let photon_figures = &scene.figures.photon_equivalent;
+        let mut v_photons = v;
+        if members.iter().any(|&f| photon_figures[f as usize]) {
+            let lambda_ref = scene.grid.hi_nm;
+            v_photons[0] = (0..nb)
+                .map(|k| cells[k] * (scene.lambda_nm[k] / lambda_ref))
+                .sum();
+        }
         for &f in members {
             let base = f as usize * COMPONENTS;
+            let v = if photon_figures[f as usize] {
+                &v_photons
+            } else {
+                &v
+            };
             for c in 0..COMPONENTS {
                 figure_values[base + c] += v[c];
             }

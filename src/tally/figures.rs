@@ -15,6 +15,17 @@ pub struct FigureSet {
     /// For each block, the figures it belongs to.
     #[serde(skip)]
     pub members: Vec<Vec<u32>>,
+    /// Per figure: whether it counts photons rather than power (`add_photons`).
+    #[serde(skip)]
+    pub photon_equivalent: Vec<bool>,
+}
+
+/// A photon figure's power component holds the photon-equivalent power
+/// `sum_k P_k lambda_k / lambda_ref` with `lambda_ref` the grid's upper edge: proportional to
+/// the photon rate, and never above the power, so the run's fixed-point units hold it.
+/// This turns it back into photons/s.
+pub fn photons_per_s(photon_equivalent_w: f64, lambda_ref_nm: f64) -> f64 {
+    photon_equivalent_w * lambda_ref_nm / crate::constants::HC_W_S_NM
 }
 
 impl FigureSet {
@@ -22,13 +33,29 @@ impl FigureSet {
         Self {
             names: Vec::new(),
             members: vec![Vec::new(); blocks],
+            photon_equivalent: Vec::new(),
         }
     }
 
     /// Add a figure over `blocks`; returns its index.
     pub fn add(&mut self, name: &str, blocks: impl Iterator<Item = usize>) -> usize {
+        self.add_kind(name, blocks, false)
+    }
+
+    /// Add a figure counting the photons of `blocks` (see `photons_per_s`).
+    pub fn add_photons(&mut self, name: &str, blocks: impl Iterator<Item = usize>) -> usize {
+        self.add_kind(name, blocks, true)
+    }
+
+    fn add_kind(
+        &mut self,
+        name: &str,
+        blocks: impl Iterator<Item = usize>,
+        photons: bool,
+    ) -> usize {
         let f = self.names.len();
         self.names.push(name.to_string());
+        self.photon_equivalent.push(photons);
         for b in blocks {
             self.members[b].push(f as u32);
         }

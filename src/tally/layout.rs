@@ -36,6 +36,41 @@ pub enum DetectorSpec {
     /// Spectrum leaving the scene into one hemisphere: block 0 its direct (never
     /// scattered) part, block 1 its diffuse part.
     EscapeHemisphere { hemisphere: Hemisphere },
+    /// Spectra leaving each of the six faces of box `body` (whose sides lie at x0, x1, y0,
+    /// y1 mm), direct and diffuse apart: block `2 f + diffuse` for face f of `BOX_FACES`.
+    BoxFaces {
+        body: u16,
+        x0: f64,
+        x1: f64,
+        y0: f64,
+        y1: f64,
+    },
+}
+
+/// The faces of a box_faces detector, in block order.
+pub const BOX_FACES: [&str; 6] = ["+x", "-x", "+y", "-y", "top", "bottom"];
+
+/// The faces of a box_faces detector's `BOX_FACES` that are its edges (the sides).
+pub const BOX_EDGE_FACES: std::ops::Range<usize> = 0..4;
+
+/// Which of `BOX_FACES` an exit through `face` at `(x, y)` mm left by: top and bottom as
+/// recorded; a side exit lies on one of the four side planes, the nearest.
+#[inline]
+pub fn box_face_index(face: Face, x: f64, y: f64, sides: [f64; 4]) -> usize {
+    match face {
+        Face::Top => 4,
+        Face::Bottom => 5,
+        Face::Side => {
+            let [x0, x1, y0, y1] = sides;
+            let d = [
+                (x - x1).abs(),
+                (x - x0).abs(),
+                (y - y1).abs(),
+                (y - y0).abs(),
+            ];
+            (1..4).fold(0, |best, i| if d[i] < d[best] { i } else { best })
+        }
+    }
 }
 
 /// The pixel grid of a surface map: `nx` x `ny` pixels covering [x0, x1] x [y0, y1] mm,
@@ -133,6 +168,7 @@ impl DetectorSpec {
             DetectorSpec::SurfaceSpectrum { .. } => 1,
             DetectorSpec::EscapeAngle { bins } => bins,
             DetectorSpec::EscapeHemisphere { .. } => 2,
+            DetectorSpec::BoxFaces { .. } => 2 * BOX_FACES.len(),
         }
     }
 }
@@ -210,5 +246,18 @@ mod tests {
         assert_eq!(g.pixel_of(1.5, 0.6), g.pixels() - 1);
         assert_eq!(g.pixel_of(-9.0, 9.0), 2 * 5);
         assert!((g.pixel_area_mm2() * g.pixels() as f64 - 2.5 * 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn side_exits_go_to_the_nearest_side_plane() {
+        use super::{box_face_index, Face, BOX_FACES};
+        let sides = [-2.0, 2.0, -1.0, 1.0];
+        let at = |f, x, y| BOX_FACES[box_face_index(f, x, y, sides)];
+        assert_eq!(at(Face::Side, 2.0, 0.3), "+x");
+        assert_eq!(at(Face::Side, -2.0 + 1e-12, 0.9), "-x");
+        assert_eq!(at(Face::Side, 1.7, 1.0), "+y");
+        assert_eq!(at(Face::Side, 0.0, -1.0), "-y");
+        assert_eq!(at(Face::Top, 2.0, 1.0), "top");
+        assert_eq!(at(Face::Bottom, 0.0, 0.0), "bottom");
     }
 }

@@ -225,6 +225,7 @@ pub fn compare(case: &str, a: &Arm, b: &Arm, max_abs_z: f64) -> Vec<Check> {
                 spectra.push((format!("{}.direct", d.name), vec![blocks[0]]));
                 spectra.push((format!("{}.diffuse", d.name), vec![blocks[1]]));
             }
+            DetectorSpec::BoxFaces { .. } => spectra.push((d.name.clone(), blocks)),
             // maps: pixels x bins are too thin to compare cell by cell; their totals are
             // figures
             DetectorSpec::SurfaceMap { .. } => {}

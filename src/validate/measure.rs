@@ -76,10 +76,23 @@ pub fn resolve(scene: &Scene, name: &str, e: &ExpectConfig) -> Result<Quantity, 
                     ),
                 )
             })?;
-            let Some(k) = bin else {
+            let photons = scene.figures.photon_equivalent[f];
+            let Some(k) = bin.filter(|_| !photons) else {
+                // a photon figure holds photon-equivalent power (tally::figures::photons_per_s)
+                let normaliser = if photons {
+                    source_photon_rate(scene) * HC_W_S_NM / scene.grid.hi_nm
+                } else {
+                    scene.total_power_w
+                };
+                if photons && bin.is_some() {
+                    return Err((
+                        format!("{p}.bin"),
+                        format!("figure '{fig}' counts photons over the whole spectrum"),
+                    ));
+                }
                 return Ok(Quantity {
                     tallied: Tallied::Figure { figure: f },
-                    normaliser: scene.total_power_w,
+                    normaliser,
                 });
             };
             let blocks: Vec<usize> = (0..scene.figures.members.len())

@@ -6,7 +6,9 @@ use crate::geometry::{Face, Shape};
 use crate::scene::entities::{Name, Order};
 use crate::scene::field::{fail, required, FieldError};
 use crate::scene::Body;
-use crate::tally::layout::{Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
+use crate::tally::layout::{
+    Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT, BOX_EDGE_FACES, BOX_FACES,
+};
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
 
 /// Spawn one entity per detector; `bodies` is the built bodies table.
@@ -35,6 +37,9 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
                 );
             }
         }
+        if let DetectorSpec::BoxFaces { .. } = d.spec {
+            box_face_figures(&mut figures, d.name.as_str(), d.first_block);
+        }
         if let DetectorSpec::EscapeHemisphere { .. } = d.spec {
             figures.add(
                 &format!("{}.direct", d.name),
@@ -47,6 +52,34 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
         }
     }
     figures
+}
+
+/// The figures of a box_faces detector starting at block `first`: the whole box's photons;
+/// per face its power, photons, direct and diffuse parts; the edges (the four sides); the
+/// escape cone (re-emitted or scattered light leaving top or bottom) and the unconverted
+/// light (direct light leaving top or bottom), each in power and photons.
+fn box_face_figures(figures: &mut FigureSet, name: &str, first: usize) {
+    let faces =
+        |fs: std::ops::Range<usize>| fs.flat_map(move |f| [first + 2 * f, first + 2 * f + 1]);
+    figures.add_photons(&format!("{name}.photons"), faces(0..BOX_FACES.len()));
+    for (f, label) in BOX_FACES.iter().enumerate() {
+        let n = format!("{name}.{label}");
+        figures.add(&n, faces(f..f + 1));
+        figures.add_photons(&format!("{n}.photons"), faces(f..f + 1));
+        figures.add(&format!("{n}.direct"), std::iter::once(first + 2 * f));
+        figures.add(&format!("{n}.diffuse"), std::iter::once(first + 2 * f + 1));
+    }
+    let top_bottom = |diffuse: usize| [4, 5].into_iter().map(move |f| first + 2 * f + diffuse);
+    let groups: [(&str, Vec<usize>); 3] = [
+        ("edges", faces(BOX_EDGE_FACES).collect()),
+        ("escape_cone", top_bottom(1).collect()),
+        ("unconverted", top_bottom(0).collect()),
+    ];
+    for (label, blocks) in groups {
+        let n = format!("{name}.{label}");
+        figures.add(&n, blocks.iter().copied());
+        figures.add_photons(&format!("{n}.photons"), blocks.into_iter());
+    }
 }
 
 impl From<config::FaceName> for Face {
@@ -131,6 +164,40 @@ fn surface_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorS
     })
 }
 
+/// A box_faces detector: the body must be a box; faces and map fields do not apply.
+fn box_faces(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
+    let (bi, b) = body_of(p, d, bodies)?;
+    let Shape::Box { min, max } = b.shape else {
+        return fail(
+            format!("{p}.body"),
+            format!(
+                "= '{}': box_faces watches the six faces of a box; use surface_spectrum for this shape",
+                b.name
+            ),
+        );
+    };
+    let misplaced = [
+        ("face", d.face.is_some()),
+        ("nx", d.nx.is_some()),
+        ("ny", d.ny.is_some()),
+        ("bins", d.bins.is_some()),
+        ("hemisphere", d.hemisphere.is_some()),
+    ];
+    if let Some((field, _)) = misplaced.into_iter().find(|f| f.1) {
+        return fail(
+            format!("{p}.{field}"),
+            "does not apply to a box_faces detector (it watches every face)",
+        );
+    }
+    Ok(DetectorSpec::BoxFaces {
+        body: bi,
+        x0: min.x,
+        x1: max.x,
+        y0: min.y,
+        y1: max.y,
+    })
+}
+
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
     Ok(match d.kind {
         DetectorKind::SurfaceMap => surface_map(p, d, bodies)?,
@@ -151,6 +218,7 @@ fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec
             }
             DetectorSpec::EscapeAngle { bins }
         }
+        DetectorKind::BoxFaces => box_faces(p, d, bodies)?,
         DetectorKind::EscapeHemisphere => {
             let hemisphere = required(
                 &format!("{p}.hemisphere"),
