@@ -231,6 +231,43 @@ pub struct BodyConfig {
     /// coefficients (the classic benchmark slabs); exclusive with `phosphor`.
     #[serde(default)]
     pub scattering: Option<ScatteringConfig>,
+    /// Or a dye dissolved in the host (a luminescent solar concentrator's plate): no
+    /// scattering; exclusive with `phosphor` and `scattering`.
+    #[serde(default)]
+    pub dye: Option<DyeConfig>,
+}
+
+/// A fluorescent dye dissolved in the host (docs/model.md, "Dissolved dyes"). Absorption:
+/// `absorption_per_mm` (Napierian coefficient of the solution, 1/mm) or the decadic molar
+/// absorptivity with the concentration. Emission: an emission spectrum (the same for every
+/// excitation, Kasha's rule) or a full yield matrix, scaled by `quantum_yield`. The host's
+/// own absorption is the body's `absorption_per_mm`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DyeConfig {
+    /// Absorption coefficient of the dye in the solution, 1/mm (Napierian).
+    #[serde(default)]
+    pub absorption_per_mm: Option<SpectrumConfig>,
+    /// Decadic molar absorptivity epsilon, L/(mol cm) (with `concentration_mol_per_l`).
+    #[serde(default)]
+    pub molar_absorptivity_l_per_mol_cm: Option<SpectrumConfig>,
+    /// Dye concentration, mol/L.
+    #[serde(default)]
+    pub concentration_mol_per_l: Option<f64>,
+    /// Relative emission spectrum (power per nm up to scale), whatever the excitation.
+    #[serde(default)]
+    pub emission: Option<SpectrumConfig>,
+    /// Or an excitation-emission matrix (CSV or parametric, as a phosphor's).
+    #[serde(default)]
+    pub yield_matrix: Option<YieldConfig>,
+    /// Photons emitted per photon absorbed, [0, 1].
+    #[serde(default = "one")]
+    pub quantum_yield: f64,
+    /// Keep the emission's short-wavelength tail for excitation at longer wavelengths
+    /// (thermally assisted anti-Stokes emission); by default each excitation emits only at
+    /// its own and longer wavelengths, renormalised to the quantum yield.
+    #[serde(default)]
+    pub allow_anti_stokes: bool,
 }
 
 /// A medium given by its coefficients rather than by grains: scattering mu_s with a
@@ -374,7 +411,13 @@ pub struct FluorescenceConfig {
 #[serde(untagged)]
 pub enum YieldConfig {
     Csv(String),
-    Parametric { parametric: ParametricYield },
+    Parametric {
+        parametric: ParametricYield,
+    },
+    /// One emission spectrum for every excitation (a dye's, by Kasha's rule).
+    Emission {
+        emission: SpectrumConfig,
+    },
 }
 
 /// Ce:YAG-like excitation-dependent emission: a Gaussian band whose peak moves red with

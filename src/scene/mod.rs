@@ -7,6 +7,7 @@
 pub mod build;
 pub mod coefficients;
 pub mod contact;
+pub mod dye;
 pub mod entities;
 pub mod facts;
 pub mod field;

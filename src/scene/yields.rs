@@ -3,7 +3,8 @@
 
 use super::facts::{ExcitationCoverage, FluorescenceFacts};
 use super::field::{fail, positive, FieldError};
-use crate::config::{FluorescenceConfig, YieldConfig};
+use super::spectra::{resolve, SpectralFn};
+use crate::config::{DyeConfig, FluorescenceConfig, YieldConfig};
 use crate::fluorescence::YieldMatrix;
 use crate::spectrum::{SpectralGrid, Tabulated};
 use std::path::{Path, PathBuf};
@@ -14,13 +15,54 @@ pub struct YieldInput {
     pub field: String,
     pub config: FluorescenceConfig,
     csv: Option<(PathBuf, String)>,
+    /// An emission spectrum (`YieldConfig::Emission`), resolved, with its dotted path.
+    emission: Option<(String, SpectralFn)>,
 }
 
 impl YieldInput {
     /// Read the table's matrix file (if any) once.
     pub fn read(field: &str, fl: &FluorescenceConfig, dir: &Path) -> Result<Self, FieldError> {
+        Self::read_with(field, fl, dir, &format!("{field}.yield_matrix.emission"))
+    }
+
+    /// A dye's table (`[body.X.dye]`): its emission spectrum or yield matrix, quantum yield
+    /// and anti-Stokes choice, with the dye's own field names in errors.
+    pub fn read_dye(field: &str, dye: &DyeConfig, dir: &Path) -> Result<Self, FieldError> {
+        let yield_matrix = match (&dye.emission, &dye.yield_matrix) {
+            (Some(e), None) => YieldConfig::Emission {
+                emission: e.clone(),
+            },
+            (None, Some(y)) => y.clone(),
+            _ => {
+                return fail(
+                    format!("{field}.emission"),
+                    "a dye needs exactly one of emission (a spectrum) and yield_matrix",
+                )
+            }
+        };
+        let fl = FluorescenceConfig {
+            quantum_yield: dye.quantum_yield,
+            yield_matrix,
+            allow_anti_stokes: dye.allow_anti_stokes,
+        };
+        Self::read_with(field, &fl, dir, &format!("{field}.emission"))
+    }
+
+    fn read_with(
+        field: &str,
+        fl: &FluorescenceConfig,
+        dir: &Path,
+        emission_field: &str,
+    ) -> Result<Self, FieldError> {
+        let emission = match &fl.yield_matrix {
+            YieldConfig::Emission { emission } => Some((
+                emission_field.to_string(),
+                resolve(emission_field, emission, dir)?,
+            )),
+            _ => None,
+        };
         let csv = match &fl.yield_matrix {
-            YieldConfig::Parametric { .. } => None,
+            YieldConfig::Parametric { .. } | YieldConfig::Emission { .. } => None,
             YieldConfig::Csv(path) => {
                 let full = dir.join(path);
                 let text = crate::io::read_data_text(&full)
@@ -32,6 +74,7 @@ impl YieldInput {
             field: field.to_string(),
             config: fl.clone(),
             csv,
+            emission,
         })
     }
 
@@ -49,7 +92,10 @@ impl YieldInput {
                 ))
             }
             (_, Some((_, text))) => YieldMatrix::csv_emission_range(text),
-            _ => None,
+            _ => self
+                .emission
+                .as_ref()
+                .and_then(|(_, f)| f.significant_range()),
         }
     }
 
@@ -58,6 +104,10 @@ impl YieldInput {
         match (&self.config.yield_matrix, &self.csv) {
             (YieldConfig::Parametric { parametric: p }, _) => FluorescenceFacts {
                 emission_fwhm_nm: Some(p.emission_fwhm_nm),
+                excitation: ExcitationCoverage::All,
+            },
+            (YieldConfig::Emission { .. }, _) => FluorescenceFacts {
+                emission_fwhm_nm: self.emission.as_ref().and_then(|(_, f)| f.line_fwhm_nm()),
                 excitation: ExcitationCoverage::All,
             },
             (_, text) => {
@@ -98,6 +148,19 @@ impl YieldInput {
                 fl.quantum_yield,
                 fl.allow_anti_stokes,
             ),
+            (YieldConfig::Emission { .. }, _) => {
+                let (f, e) = self
+                    .emission
+                    .as_ref()
+                    .expect("read() resolves the emission");
+                return YieldMatrix::from_emission(
+                    grid,
+                    &e.bin_power(grid),
+                    fl.quantum_yield,
+                    fl.allow_anti_stokes,
+                )
+                .map_err(FieldError::at(f.clone()));
+            }
             (YieldConfig::Csv(_), None) => unreachable!("read() keeps every CSV's text"),
         };
         let m = m.map_err(FieldError::at(format!("{r}.yield_matrix")))?;
@@ -151,6 +214,7 @@ mod tests {
             field: "f".into(),
             config: toml::from_str("yield_matrix = \"m.csv\"").unwrap(),
             csv: Some(("m.csv".into(), text.into())),
+            emission: None,
         };
         assert_eq!(input.emission_range_nm(), Some((500.0, 530.0)));
         assert_eq!(

@@ -33,7 +33,11 @@ pub fn yield_inputs(c: &Config, dir: &Path) -> Result<Vec<Option<YieldInput>>, F
                     YieldInput::read(&format!("body.{name}.scattering.fluorescence"), fl, dir)
                         .map(Some)
                 }
-                (None, None) => Ok(None),
+                (None, None) => b
+                    .dye
+                    .as_ref()
+                    .map(|d| YieldInput::read_dye(&format!("body.{name}.dye"), d, dir))
+                    .transpose(),
             }
         })
         .collect()
@@ -142,6 +146,18 @@ fn body_medium(
         grains: None,
         fluorescence: y.map(YieldInput::facts),
     };
+    if let Some(dye) = &b.dye {
+        if b.phosphor.is_some() || b.scattering.is_some() {
+            return fail(
+                format!("{p}.dye"),
+                "give the medium as a dye, phosphor grains or coefficients: one of them",
+            );
+        }
+        let y = y.expect("yield_inputs reads every dye's table");
+        let m =
+            crate::scene::dye::dye_medium(&format!("{p}.dye"), n, dye, &mu_a_binder, y, grid, dir)?;
+        return Ok((m, facts));
+    }
     if let Some(sc) = &b.scattering {
         if b.phosphor.is_some() {
             return fail(
