@@ -55,8 +55,8 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
 }
 
 /// The figures of a box_faces detector starting at block `first`: the whole box's photons;
-/// per face its power, photons, direct and diffuse parts; the edges (the four sides); the
-/// escape cone (re-emitted or scattered light leaving top or bottom) and the unconverted
+/// per face its power, photons, direct and diffuse parts; the edges (the four sides); top
+/// and bottom together; the escape cone (re-emitted or scattered light leaving top or bottom) and the unconverted
 /// light (direct light leaving top or bottom), each in power and photons.
 fn box_face_figures(figures: &mut FigureSet, name: &str, first: usize) {
     let faces =
@@ -70,8 +70,9 @@ fn box_face_figures(figures: &mut FigureSet, name: &str, first: usize) {
         figures.add(&format!("{n}.diffuse"), std::iter::once(first + 2 * f + 1));
     }
     let top_bottom = |diffuse: usize| [4, 5].into_iter().map(move |f| first + 2 * f + diffuse);
-    let groups: [(&str, Vec<usize>); 3] = [
+    let groups: [(&str, Vec<usize>); 4] = [
         ("edges", faces(BOX_EDGE_FACES).collect()),
+        ("top_bottom", faces(4..6).collect()),
         ("escape_cone", top_bottom(1).collect()),
         ("unconverted", top_bottom(0).collect()),
     ];
