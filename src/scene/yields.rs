@@ -153,6 +153,7 @@ impl YieldInput {
                     .emission
                     .as_ref()
                     .expect("read() resolves the emission");
+                emission_on_grid(f, e, grid)?;
                 return YieldMatrix::from_emission(
                     grid,
                     &e.bin_power(grid),
@@ -180,6 +181,32 @@ impl YieldInput {
         }
         Ok(m)
     }
+}
+
+/// Refuse an emission spectrum of which the grid holds less than half the power: the
+/// matrix is renormalised on the grid, so the rest would silently reappear inside it.
+fn emission_on_grid(field: &str, e: &SpectralFn, grid: &SpectralGrid) -> Result<(), FieldError> {
+    let on_grid: f64 = e.bin_power(grid).iter().sum();
+    let whole = match e.significant_range() {
+        Some((a, b)) => {
+            let (lo, hi) = (a.min(grid.lo_nm).max(1.0), b.max(grid.hi_nm));
+            let wide = SpectralGrid::new(lo, hi, 512).map_err(FieldError::at(field))?;
+            e.bin_power(&wide).iter().sum()
+        }
+        None => on_grid,
+    };
+    if !(on_grid >= 0.5 * whole && on_grid > 0.0) {
+        return fail(
+            field,
+            format!(
+                "has {:.3} % of its power on the grid {:.1}-{:.1} nm: widen the grid (grid.lo_nm, grid.hi_nm) to hold the emission",
+                100.0 * on_grid / whole,
+                grid.lo_nm,
+                grid.hi_nm
+            ),
+        );
+    }
+    Ok(())
 }
 
 /// The excitation wavelengths of an excitation-emission CSV's rows (unreadable cells
