@@ -7,6 +7,7 @@ pub mod from_tally;
 pub mod lighting;
 pub mod lsc;
 pub mod map_image;
+pub mod precision;
 pub mod profile;
 pub mod summary;
 
