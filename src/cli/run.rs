@@ -155,6 +155,11 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary) {
             crate::production::run::reached_text(&u.reached, &u.targets)
         );
     }
+    for (name, l) in &summary.lsc {
+        for line in crate::report::lsc::describe(name, l) {
+            eprintln!("{line}");
+        }
+    }
     for w in &summary.warnings {
         eprintln!("{w}");
     }

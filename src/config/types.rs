@@ -205,6 +205,16 @@ pub struct SourceConfig {
     /// Luminous flux, lm (683 lm/W weighted by V(lambda)).
     #[serde(default)]
     pub luminous_flux_lm: Option<f64>,
+    /// Or a photon flux, photons/s (converted with lambda / (h c) over the spectrum).
+    #[serde(default)]
+    pub photon_flux_per_s: Option<f64>,
+    /// Collimated source: radius of a disc, mm (instead of `size_mm`).
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+    /// Collimated source: half-angle of a cone about `direction`, degrees, filled uniformly
+    /// in solid angle (default 0: one direction).
+    #[serde(default)]
+    pub spread_deg: Option<f64>,
     /// Relative spectral power density (W/nm up to scale).
     pub spectrum: SpectrumConfig,
 }
@@ -218,6 +228,9 @@ pub enum SourceKind {
     Pencil,
     /// Isotropic point emitter.
     Point,
+    /// Collimated light crossing a rectangle (`size_mm`) or disc (`radius_mm`) in the plane
+    /// z = `position_mm[2]`, uniform over it, in one `direction` (or a cone of `spread_deg`).
+    Collimated,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -249,6 +262,43 @@ pub struct BodyConfig {
     /// coefficients (the classic benchmark slabs); exclusive with `phosphor`.
     #[serde(default)]
     pub scattering: Option<ScatteringConfig>,
+    /// Or a dye dissolved in the host (a luminescent solar concentrator's plate): no
+    /// scattering; exclusive with `phosphor` and `scattering`.
+    #[serde(default)]
+    pub dye: Option<DyeConfig>,
+}
+
+/// A fluorescent dye dissolved in the host (docs/model.md, "Dissolved dyes"). Absorption:
+/// `absorption_per_mm` (Napierian coefficient of the solution, 1/mm) or the decadic molar
+/// absorptivity with the concentration. Emission: an emission spectrum (the same for every
+/// excitation, Kasha's rule) or a full yield matrix, scaled by `quantum_yield`. The host's
+/// own absorption is the body's `absorption_per_mm`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DyeConfig {
+    /// Absorption coefficient of the dye in the solution, 1/mm (Napierian).
+    #[serde(default)]
+    pub absorption_per_mm: Option<SpectrumConfig>,
+    /// Decadic molar absorptivity epsilon, L/(mol cm) (with `concentration_mol_per_l`).
+    #[serde(default)]
+    pub molar_absorptivity_l_per_mol_cm: Option<SpectrumConfig>,
+    /// Dye concentration, mol/L.
+    #[serde(default)]
+    pub concentration_mol_per_l: Option<f64>,
+    /// Relative emission spectrum (power per nm up to scale), whatever the excitation.
+    #[serde(default)]
+    pub emission: Option<SpectrumConfig>,
+    /// Or an excitation-emission matrix (CSV or parametric, as a phosphor's).
+    #[serde(default)]
+    pub yield_matrix: Option<YieldConfig>,
+    /// Photons emitted per photon absorbed, [0, 1].
+    #[serde(default = "one")]
+    pub quantum_yield: f64,
+    /// Keep the emission's short-wavelength tail for excitation at longer wavelengths
+    /// (thermally assisted anti-Stokes emission); by default each excitation emits only at
+    /// its own and longer wavelengths, renormalised to the quantum yield.
+    #[serde(default)]
+    pub allow_anti_stokes: bool,
 }
 
 /// A medium given by its coefficients rather than by grains: scattering mu_s with a
@@ -392,7 +442,13 @@ pub struct FluorescenceConfig {
 #[serde(untagged)]
 pub enum YieldConfig {
     Csv(String),
-    Parametric { parametric: ParametricYield },
+    Parametric {
+        parametric: ParametricYield,
+    },
+    /// One emission spectrum for every excitation (a dye's, by Kasha's rule).
+    Emission {
+        emission: SpectrumConfig,
+    },
 }
 
 /// Ce:YAG-like excitation-dependent emission: a Gaussian band whose peak moves red with
@@ -492,6 +548,9 @@ pub enum DetectorKind {
     /// part (never scattered: specular reflection, unscattered transmission) and its
     /// diffuse part separately.
     EscapeHemisphere,
+    /// Spectra, power and photon counts leaving each face of a box (+x, -x, +y, -y, top,
+    /// bottom), direct and diffuse apart.
+    BoxFaces,
 }
 
 /// A body face as written; the build converts it to `geometry::Face`.

@@ -7,6 +7,7 @@
 pub mod build;
 pub mod coefficients;
 pub mod contact;
+pub mod dye;
 pub mod entities;
 pub mod facts;
 pub mod field;
@@ -23,7 +24,7 @@ pub mod yields;
 
 pub use build::build_scene;
 pub use load::load;
-pub use source::{Source, SourceShape};
+pub use source::{CollimatedArea, Source, SourceShape};
 pub use surface::OpaqueSurface;
 
 use crate::colour::BinnedCmf;
