@@ -23,7 +23,7 @@ pub struct RunArgs {
     /// Override any scalar by its dotted path, e.g. cap.phosphor.volume_fraction=0.12.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Estimator: polychromatic or monochromatic (overrides run.estimator).
+    /// Estimator: polychromatic, monochromatic or hero (overrides run.estimator).
     #[arg(long)]
     pub estimator: Option<String>,
     /// Output directory (default out/<config name>).

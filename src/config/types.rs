@@ -58,6 +58,9 @@ pub struct RunConfig {
     /// Photons per batch (fixed: it is part of what makes a run reproducible).
     #[serde(default = "default_batch_size")]
     pub batch_size: u32,
+    /// Hero estimator only: wavelengths per packet (4 or 8).
+    #[serde(default = "default_hero_lanes")]
+    pub hero_lanes: u32,
 }
 
 fn default_photons() -> u64 {
@@ -78,6 +81,9 @@ fn default_roulette_survival() -> f64 {
 fn default_batch_size() -> u32 {
     1024
 }
+fn default_hero_lanes() -> u32 {
+    4
+}
 
 impl Default for RunConfig {
     fn default() -> Self {
@@ -89,6 +95,7 @@ impl Default for RunConfig {
             roulette_weight: default_roulette_weight(),
             roulette_survival: default_roulette_survival(),
             batch_size: default_batch_size(),
+            hero_lanes: default_hero_lanes(),
         }
     }
 }
@@ -102,6 +109,9 @@ pub enum Estimator {
     Polychromatic,
     /// Each photon carries one bin.
     Monochromatic,
+    /// Each packet carries `run.hero_lanes` bins stratified over the source spectrum; the
+    /// first (the hero) drives the path, all are weighted by spectral MIS.
+    Hero,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

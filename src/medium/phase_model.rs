@@ -43,6 +43,32 @@ impl PhaseModel {
         }
     }
 
+    /// Whether every bin scatters with the same lobe (then ratios of bins' densities are 1).
+    pub fn shared_by_all_bins(&self) -> bool {
+        matches!(self, Self::Hg(_))
+    }
+
+    /// Densities per steradian of scattering by cosine `c` in each of `bins` into `out` (the
+    /// densities `sample_direction_in_bin` samples; hero lanes' path densities).
+    #[inline]
+    pub fn pdf_in_bins(&self, c: f64, bins: &[u16], out: &mut [f64]) {
+        match self {
+            Self::Hg(hg) => out.fill(hg.pdf(c)),
+            Self::HgPerBin(h) => {
+                for (o, &k) in out.iter_mut().zip(bins) {
+                    *o = h[k as usize].pdf(c);
+                }
+            }
+            Self::Table(t) => {
+                // one cell search for all bins
+                let cell = t.locate(c);
+                for (o, &k) in out.iter_mut().zip(bins) {
+                    *o = t.pdf_located(k as usize, cell);
+                }
+            }
+        }
+    }
+
     /// A scattered direction for a photon of bin `k` (monochromatic estimator).
     #[inline]
     pub fn sample_direction_in_bin(&self, incoming: DVec3, k: usize, rng: &mut BatchRng) -> DVec3 {

@@ -70,6 +70,8 @@ pub struct PhotonBatch {
     pub photon: Vec<u32>,
     /// The photon's random stream.
     pub rng: Vec<BatchRng>,
+    /// Hero estimator: each photon's lanes (empty otherwise).
+    pub hero: super::hero_lanes::HeroLanes,
 }
 
 impl PhotonBatch {
@@ -90,6 +92,7 @@ impl PhotonBatch {
             initial_weight: Vec::new(),
             photon: Vec::new(),
             rng: Vec::new(),
+            hero: Default::default(),
         }
     }
 
@@ -115,6 +118,7 @@ impl PhotonBatch {
         self.initial_weight.clear();
         self.photon.clear();
         self.rng.clear();
+        self.hero.clear();
     }
 
     /// Append photon `photon` of the batch with its stream `rng`; the spectrum row starts at
@@ -159,6 +163,8 @@ impl PhotonBatch {
     /// same order whoever traces the batch).
     pub fn compact(&mut self) {
         let nb = self.bins;
+        let fate = &self.fate;
+        self.hero.retain(|r| fate[r] == Fate::Dead);
         let mut w = 0;
         for r in 0..self.len() {
             if self.fate[r] == Fate::Dead {

@@ -58,6 +58,9 @@ pub fn scene_hash(scene: &Scene) -> String {
     }
     h.text(&layout_text(scene));
     h.text(&format!("{:?}", scene.run.estimator));
+    if scene.run.estimator == crate::config::Estimator::Hero {
+        h.text(&format!("lanes {}", scene.run.hero_lanes));
+    }
     format!("{:016x}", h.0.finish())
 }
 

@@ -44,6 +44,8 @@ pub struct RunSettings {
     pub roulette_weight: f64,
     pub roulette_survival: f64,
     pub batch_size: u32,
+    /// Wavelengths per hero packet (4 or 8; used by the hero estimator only).
+    pub hero_lanes: usize,
 }
 
 /// A z-aligned body filled with one medium; its region is its index + 1.

@@ -40,6 +40,7 @@ impl Method {
         let e = match self.estimator {
             Estimator::Polychromatic => "poly",
             Estimator::Monochromatic => "mono",
+            Estimator::Hero => "hero",
         };
         format!("{e}-{}-{}", self.phase.label(), self.bins)
     }
@@ -56,6 +57,7 @@ impl Method {
         let est = match self.estimator {
             Estimator::Polychromatic => "polychromatic",
             Estimator::Monochromatic => "monochromatic",
+            Estimator::Hero => "hero",
         };
         run.insert("estimator".into(), est.into());
         run.insert("photons".into(), (photons as i64).into());

@@ -26,11 +26,12 @@ pub fn emit(
         let (si, pos, dir, bin) = sample_start(scene, &mut rng);
         let src = &scene.sources[si];
         let i = batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
-        let row = batch.row_mut(i);
-        if scene.run.estimator == Estimator::Monochromatic {
-            row[bin] = 1.0;
-        } else {
-            row.copy_from_slice(&src.spectrum);
+        match scene.run.estimator {
+            Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
+            Estimator::Hero => {
+                super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
+            }
+            Estimator::Polychromatic => batch.row_mut(i).copy_from_slice(&src.spectrum),
         }
         let row = &batch.spectrum[i * nb..(i + 1) * nb];
         let ledger = &mut exits.ledgers[j];

@@ -52,6 +52,9 @@ pub fn collide(
     ledger: &mut BatchLedger,
     scratch: &mut [f64],
 ) {
+    if scene.run.estimator == Estimator::Hero {
+        return super::hero::collide(batch, i, scene, ledger);
+    }
     ledger[LedgerTerm::Collisions] += 1.0;
     let m = &scene.media[batch.region[i] as usize];
     let mono = scene.run.estimator == Estimator::Monochromatic;

@@ -4,6 +4,7 @@
 
 pub mod detect;
 pub mod emit;
+pub mod hero;
 pub mod interact;
 pub mod refract;
 pub mod roulette;

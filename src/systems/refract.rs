@@ -164,6 +164,9 @@ fn strike_surface(
         *x /= kept;
     }
     batch.weight[i] = w * kept;
+    if scene.run.estimator == crate::config::Estimator::Hero {
+        super::hero::reflect_lanes(batch, i, &s.reflectance);
+    }
     let d = batch.dir[i];
     let normal = if d.z < 0.0 { DVec3::Z } else { DVec3::NEG_Z };
     batch.dir[i] = match s.reflection {

@@ -64,6 +64,9 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLed
 /// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
 #[inline]
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
+    if scene.run.estimator == Estimator::Hero {
+        return super::hero::hop(batch, i, scene, ledger);
+    }
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     {

@@ -83,6 +83,7 @@ fn label(e: Estimator) -> &'static str {
     match e {
         Estimator::Polychromatic => "poly",
         Estimator::Monochromatic => "mono",
+        Estimator::Hero => "hero",
     }
 }
 
@@ -93,6 +94,19 @@ pub fn run_case(
     photons: Option<u64>,
     threads: usize,
     engine: Engine,
+) -> Result<CaseResult, Error> {
+    run_case_as(path, photons, threads, engine, None)
+}
+
+/// As `run_case`, with every expectation checked for `estimators` instead of those the case
+/// names (`None`: the case's own). A case that compares estimators also compares each of
+/// these that is neither polychromatic nor monochromatic with both.
+pub fn run_case_as(
+    path: &Path,
+    photons: Option<u64>,
+    threads: usize,
+    engine: Engine,
+    estimators: Option<&[Estimator]>,
 ) -> Result<CaseResult, Error> {
     let start = Instant::now();
     let file = path.display().to_string();
@@ -105,8 +119,9 @@ pub fn run_case(
             "{file}: not a validation case: it has no [expect.NAME] table and does not compare estimators"
         )));
     }
-    let estimators = match v.as_ref().map(|v| v.estimators.clone()) {
-        Some(e) if !e.is_empty() => e,
+    let estimators = match (estimators, v.as_ref().map(|v| v.estimators.clone())) {
+        (Some(e), _) => e.to_vec(),
+        (None, Some(e)) if !e.is_empty() => e,
         _ => vec![cfg.run.estimator],
     };
     let base = photons_override(photons);
@@ -181,6 +196,16 @@ pub fn run_case(
             &arm(Estimator::Monochromatic),
             max_abs_z,
         ));
+        if estimators.contains(&Estimator::Hero) {
+            for e in [Estimator::Polychromatic, Estimator::Monochromatic] {
+                checks.extend(compare::compare(
+                    &loaded.name,
+                    &arm(e),
+                    &arm(Estimator::Hero),
+                    max_abs_z,
+                ));
+            }
+        }
     }
     Ok(CaseResult {
         case: loaded.name.clone(),
@@ -214,6 +239,7 @@ fn label_long(e: Estimator) -> &'static str {
     match e {
         Estimator::Polychromatic => "polychromatic",
         Estimator::Monochromatic => "monochromatic",
+        Estimator::Hero => "hero",
     }
 }
 

@@ -152,6 +152,12 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
     if r.max_bounces == 0 {
         return fail("run.max_bounces", "= 0: must be at least 1");
     }
+    if r.hero_lanes != 4 && r.hero_lanes != 8 {
+        return fail(
+            "run.hero_lanes",
+            format!("= {}: must be 4 or 8", r.hero_lanes),
+        );
+    }
     Ok(RunSettings {
         photons: r.photons,
         seed: r.seed,
@@ -160,5 +166,6 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
         roulette_weight: r.roulette_weight,
         roulette_survival: r.roulette_survival,
         batch_size: r.batch_size,
+        hero_lanes: r.hero_lanes as usize,
     })
 }
