@@ -43,28 +43,38 @@ impl PhaseModel {
         }
     }
 
-    /// Whether every bin scatters with the same lobe (then ratios of bins' densities are 1).
-    pub fn shared_by_all_bins(&self) -> bool {
-        matches!(self, Self::Hg(_))
-    }
-
-    /// Densities per steradian of scattering by cosine `c` in each of `bins` into `out` (the
-    /// densities `sample_direction_in_bin` samples; hero lanes' path densities).
+    /// A scattered direction for a hero packet: sampled in the hero's bin `bins[0]` as a
+    /// monochromatic photon samples its bin, with the density per steradian of that
+    /// direction in each lane's bin into `pdf` (one per bin of `bins`; all equal for one
+    /// lobe).
     #[inline]
-    pub fn pdf_in_bins(&self, c: f64, bins: &[u16], out: &mut [f64]) {
+    pub fn sample_direction_for_lanes(
+        &self,
+        incoming: DVec3,
+        bins: &[u16],
+        pdf: &mut [f64],
+        rng: &mut BatchRng,
+    ) -> DVec3 {
+        let k = bins[0] as usize;
         match self {
-            Self::Hg(hg) => out.fill(hg.pdf(c)),
+            Self::Hg(hg) => {
+                pdf.fill(1.0);
+                hg.sample_direction(incoming, rng)
+            }
             Self::HgPerBin(h) => {
-                for (o, &k) in out.iter_mut().zip(bins) {
-                    *o = h[k as usize].pdf(c);
+                let c = h[k].sample_cos(rng.uniform());
+                for (p, &b) in pdf.iter_mut().zip(bins) {
+                    *p = h[b as usize].pdf(c);
                 }
+                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
             }
             Self::Table(t) => {
-                // one cell search for all bins
-                let cell = t.locate(c);
-                for (o, &k) in out.iter_mut().zip(bins) {
-                    *o = t.pdf_located(k as usize, cell);
+                // the sampled cell gives every lane's density without a search
+                let (c, cell) = t.sample_located(k, rng.uniform());
+                for (p, &b) in pdf.iter_mut().zip(bins) {
+                    *p = t.pdf_located(b as usize, cell);
                 }
+                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
             }
         }
     }
@@ -166,6 +176,44 @@ mod tests {
         let a: Vec<f64> = cos.iter().map(|&c| hg.pdf(c)).collect();
         let b = vec![1.0; cos.len()];
         PhaseModel::Table(Arc::new(PhaseTableSet::from_values(cos, &[a, b]).unwrap()))
+    }
+
+    #[test]
+    fn lane_densities_reweight_the_hero_lobe_to_each_lane() {
+        // sampled in lane 0's bin, lane m weighted by pdf_m / pdf_0: the weighted mean
+        // cosine is lane m's own mean cosine (so the densities are the sampled ones)
+        let hg = PhaseModel::HgPerBin(Arc::new(vec![
+            HenyeyGreenstein::new(0.9).unwrap(),
+            HenyeyGreenstein::new(-0.3).unwrap(),
+        ]));
+        for (t, m) in [two_bins(), hg].into_iter().enumerate() {
+            for bins in [[0u16, 1], [1, 0]] {
+                let n = 200_000;
+                let mut rng = BatchRng::from_seed(13 + t as u64);
+                let (mut s, mut ss) = ([0.0; 2], [0.0; 2]);
+                let mut pdf = [0.0; 2];
+                for _ in 0..n {
+                    let d = m.sample_direction_for_lanes(DVec3::Z, &bins, &mut pdf, &mut rng);
+                    for j in 0..2 {
+                        let v = pdf[j] / pdf[0] * d.z;
+                        s[j] += v;
+                        ss[j] += v * v;
+                    }
+                }
+                for j in 0..2 {
+                    let mean = s[j] / n as f64;
+                    let se = ((ss[j] / n as f64 - mean * mean) / n as f64).sqrt();
+                    let want = m.mean_cos(bins[j] as usize);
+                    println!(
+                        "model {t}, lanes {bins:?}, lane {j}: {mean:.4} +- {se:.4} vs {want:.4}"
+                    );
+                    assert!(
+                        (mean - want).abs() < 4.0 * se.max(1e-12),
+                        "{mean} vs {want}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

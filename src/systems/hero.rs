@@ -69,11 +69,11 @@ fn reweight(batch: &mut PhotonBatch, i: usize, f: &[f64], ledger: &mut BatchLedg
         rf += rho[m];
     }
     // rf >= rho_0 > 0: the hero's own density ratio is 1
+    let inv_r = 1.0 / rf;
+    let inv_q = if qf > 0.0 { 1.0 / qf } else { 1.0 };
     for m in 0..f.len() {
-        rho[m] /= rf;
-        if qf > 0.0 {
-            q[m] /= qf;
-        }
+        rho[m] *= inv_r;
+        q[m] *= inv_q;
     }
     let w = batch.weight[i];
     let w_new = w * qf / rf;
@@ -234,16 +234,13 @@ pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut Ba
     let incoming = batch.dir[i];
     if u < a(0) {
         // the scattered fraction and, with per-bin lobes, the direction's density
-        let k = bins[0] as usize;
-        let out = m
-            .phase
-            .sample_direction_in_bin(incoming, k, &mut batch.rng[i]);
-        batch.dir[i] = out;
         let mut lobe = [1.0; MAX_LANES];
-        if !m.phase.shared_by_all_bins() {
-            let c = incoming.dot(out).clamp(-1.0, 1.0);
-            m.phase.pdf_in_bins(c, &bins[..l], &mut lobe[..l]);
-        }
+        batch.dir[i] = m.phase.sample_direction_for_lanes(
+            incoming,
+            &bins[..l],
+            &mut lobe[..l],
+            &mut batch.rng[i],
+        );
         for (m_, x) in f[..l].iter_mut().enumerate().skip(1) {
             *x = a(m_) / a(0) * (lobe[m_] / lobe[0]);
         }
