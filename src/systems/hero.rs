@@ -68,7 +68,13 @@ fn reweight(batch: &mut PhotonBatch, i: usize, f: &[f64], ledger: &mut BatchLedg
         qf += q[m];
         rf += rho[m];
     }
-    // rf >= rho_0 > 0: the hero's own density ratio is 1
+    // rf >= rho_0 > 0 (the hero's own density ratio is 1) unless rho_0 underflowed
+    if !(rf > 0.0) {
+        ledger[LedgerTerm::ReweightLost] += batch.weight[i];
+        batch.weight[i] = 0.0;
+        batch.fate[i] = Fate::Dead;
+        return;
+    }
     let inv_r = 1.0 / rf;
     let inv_q = if qf > 0.0 { 1.0 / qf } else { 1.0 };
     for m in 0..f.len() {
