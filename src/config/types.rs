@@ -61,6 +61,9 @@ pub struct RunConfig {
     /// How polychromatic packets sample their free flights.
     #[serde(default)]
     pub flight: Flight,
+    /// Hero estimator only: wavelengths per packet (4 or 8).
+    #[serde(default = "default_hero_lanes")]
+    pub hero_lanes: u32,
 }
 
 fn default_photons() -> u64 {
@@ -81,6 +84,9 @@ fn default_roulette_survival() -> f64 {
 fn default_batch_size() -> u32 {
     1024
 }
+fn default_hero_lanes() -> u32 {
+    4
+}
 
 impl Default for RunConfig {
     fn default() -> Self {
@@ -93,6 +99,7 @@ impl Default for RunConfig {
             roulette_survival: default_roulette_survival(),
             batch_size: default_batch_size(),
             flight: Flight::default(),
+            hero_lanes: default_hero_lanes(),
         }
     }
 }
@@ -106,6 +113,9 @@ pub enum Estimator {
     Polychromatic,
     /// Each photon carries one bin.
     Monochromatic,
+    /// Each packet carries `run.hero_lanes` bins stratified over the source spectrum; the
+    /// first (the hero) drives the path, all are weighted by spectral MIS.
+    Hero,
 }
 
 /// Free-flight sampling of polychromatic packets (docs/model.md, "Spectral tracking"); the

@@ -65,6 +65,9 @@ pub fn scene_hash(scene: &Scene) -> String {
     if scene.run.flight != crate::config::Flight::Exact {
         h.text(&format!("{:?}", scene.run.flight));
     }
+    if scene.run.estimator == crate::config::Estimator::Hero {
+        h.text(&format!("lanes {}", scene.run.hero_lanes));
+    }
     format!("{:016x}", h.0.finish())
 }
 

@@ -48,11 +48,23 @@ pub fn spectral_axis() -> Vec<Spectral> {
             run: &[],
         };
         match estimator {
-            Estimator::Polychromatic => vec![one("poly")],
+            Estimator::Polychromatic => vec![
+                one("poly"),
+                Spectral {
+                    label: "poly-st",
+                    estimator,
+                    run: &[("flight", "spectral_tracking")],
+                },
+            ],
             Estimator::Monochromatic => vec![one("mono")],
+            Estimator::Hero => vec![one("hero")],
         }
     };
-    [Estimator::Polychromatic, Estimator::Monochromatic]
+    [
+        Estimator::Polychromatic,
+        Estimator::Monochromatic,
+        Estimator::Hero,
+    ]
         .into_iter()
         .flat_map(line)
         .collect()
