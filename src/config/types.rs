@@ -391,12 +391,30 @@ pub struct SurfaceConfig {
     pub size_mm: Option<[f64; 2]>,
     #[serde(default)]
     pub radius_mm: Option<f64>,
-    pub reflectance: SpectrumConfig,
+    /// Reflectance per wavelength (an opaque reflector); exactly one of `reflectance` and
+    /// `bispectral` is given.
+    #[serde(default)]
+    pub reflectance: Option<SpectrumConfig>,
     #[serde(default)]
     pub reflection: ReflectionKind,
     /// Where coplanar surfaces overlap, the higher priority is hit.
     #[serde(default)]
     pub priority: i32,
+    /// A fluorescent surface: its bispectral reflectance (and, for a film, transmittance).
+    #[serde(default)]
+    pub bispectral: Option<BispectralConfig>,
+}
+
+/// The bispectral matrices of a fluorescent surface (docs/model.md, "Fluorescent surfaces").
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BispectralConfig {
+    /// CSV of the reflected (`R`) and, for a film, transmitted (`T`) power fractions from
+    /// each incident bin to each outgoing bin (relative to the config's directory).
+    pub matrix: String,
+    /// Accept power sent to shorter wavelengths (refused by default).
+    #[serde(default)]
+    pub allow_anti_stokes: bool,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]

@@ -1,6 +1,12 @@
 //! Fluorescence: excitation-emission yield matrices on the grid, with the Stokes rule and
-//! quantum-yield checks, and the sampling of re-emission.
+//! quantum-yield checks, and the sampling of re-emission; bispectral matrices of fluorescent
+//! surfaces.
 
 pub mod yield_matrix;
 
 pub use yield_matrix::YieldMatrix;
+pub mod bispectral;
+pub mod bispectral_csv;
+
+pub use bispectral::{Bispectral, Leaving};
+pub use bispectral_csv::BinnedMatrix;

@@ -33,7 +33,7 @@ macro_rules! ledger_terms {
 }
 
 /// Number of ledger terms.
-pub const LEDGER_LEN: usize = 13;
+pub const LEDGER_LEN: usize = 15;
 
 /// What a ledger term counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +60,16 @@ ledger_terms! {
     EscapedPhotons => "escaped_photons_per_s", PhotonRate;
     Collisions => "collisions", Count;
     Segments => "segments", Count;
+    SurfaceReflected => "surface_reflected_w", Power;
+    SurfaceTransmitted => "surface_transmitted_w", Power;
 }
+
+/// The terms that are flows, not fates: power leaving fluorescent surfaces, reflected or
+/// transmitted (docs/model.md, "Fluorescent surfaces"). They stay out of the energy balance
+/// (the power goes on and is booked again where it ends), and they come last, so that
+/// `LedgerTerm::SurfaceReflected as usize` counts the terms before them.
+pub const SURFACE_FLOWS: [LedgerTerm; 2] =
+    [LedgerTerm::SurfaceReflected, LedgerTerm::SurfaceTransmitted];
 
 /// Names of the ledger's terms, in storage order.
 pub const LEDGER_TERMS: [&str; LEDGER_LEN] = {

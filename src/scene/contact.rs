@@ -172,6 +172,7 @@ mod tests {
             reflectance: vec![1.0],
             reflection: ReflectionKind::Specular,
             priority: 0,
+            bispectral: None,
         };
         let e = refuse_surfaces_on_shared_faces(&bodies, &[surface(0.0, 0.5)], &c).unwrap_err();
         assert_eq!(e.field, "surface.mirror");

@@ -258,6 +258,7 @@ mod tests {
             reflectance: vec![],
             reflection: ReflectionKind::Specular,
             priority: 0,
+            bispectral: None,
         };
         w.spawn((Name::new("surface", "s"), surface));
         // inside the slab; on the cylinder's bottom face is not inside

@@ -50,6 +50,10 @@ pub fn scene_hash(scene: &Scene) -> String {
             s.name, s.planar, s.reflection, s.priority
         ));
         h.floats(&s.reflectance);
+        if let Some(b) = &s.bispectral {
+            h.floats(&b.reflected);
+            h.floats(&b.transmitted);
+        }
     }
     for s in &scene.sources {
         h.text(&format!("{}{:?}{}", s.name, s.shape, s.region));

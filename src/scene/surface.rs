@@ -1,6 +1,7 @@
-//! Opaque reflectors (die, housing) on the grid.
+//! Opaque reflectors (die, housing) and fluorescent surfaces on the grid.
 
 use crate::config::ReflectionKind;
+use crate::fluorescence::Bispectral;
 use crate::geometry::Planar;
 
 #[derive(Clone, Debug)]
@@ -11,4 +12,6 @@ pub struct OpaqueSurface {
     pub reflectance: Vec<f64>,
     pub reflection: ReflectionKind,
     pub priority: i32,
+    /// A fluorescent surface's matrices (then `reflectance` holds its reflected totals).
+    pub bispectral: Option<std::sync::Arc<Bispectral>>,
 }

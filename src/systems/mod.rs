@@ -7,6 +7,7 @@ pub mod emit;
 pub mod interact;
 pub mod refract;
 pub mod roulette;
+pub mod surface_fluorescence;
 pub mod transport;
 
 use crate::constants::HC_W_S_NM;

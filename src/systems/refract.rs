@@ -147,6 +147,16 @@ fn strike_surface(
 ) -> bool {
     let nb = batch.bins;
     let s = &scene.surfaces[surface as usize];
+    if let Some(m) = &s.bispectral {
+        return super::surface_fluorescence::strike_fluorescent(
+            batch,
+            i,
+            scene,
+            m,
+            s.reflection,
+            exits,
+        );
+    }
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     let mut kept = 0.0;
     for (x, r) in row.iter_mut().zip(&s.reflectance) {

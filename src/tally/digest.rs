@@ -5,7 +5,7 @@
 //! engine's batches, which differ between batch sizes that give the same tally; the photon
 //! and block counts that the figures depend on are in.
 
-use super::RunTally;
+use super::{LedgerTerm, RunTally};
 use crate::io::fnv::Fnv1a;
 
 struct Fnv(Fnv1a);
@@ -47,8 +47,19 @@ pub fn tally_digest(t: &RunTally) -> String {
     }
     h.ints(&t.sum);
     h.ints(&t.sum_sq_per_n);
-    h.ints(&t.ledger_sum);
-    h.ints(&t.ledger_sum_sq_per_n);
+    // the surface flows (the last ledger terms) are hashed only where a fluorescent surface
+    // booked any, so a scene without one keeps the digest it had before they existed
+    let flows = LedgerTerm::SurfaceReflected as usize;
+    h.ints(&t.ledger_sum[..flows]);
+    h.ints(&t.ledger_sum_sq_per_n[..flows]);
+    if t.ledger_sum[flows..]
+        .iter()
+        .chain(&t.ledger_sum_sq_per_n[flows..])
+        .any(|x| *x != 0)
+    {
+        h.ints(&t.ledger_sum[flows..]);
+        h.ints(&t.ledger_sum_sq_per_n[flows..]);
+    }
     h.u64(t.figures.figures as u64);
     h.f64(t.figures.unit);
     h.ints(&t.figures.values);
@@ -79,6 +90,9 @@ mod tests {
         assert_ne!(a, tally_digest(&t));
         let mut t = sample();
         t.ledger_sum_sq_per_n[12] = 1;
+        assert_ne!(a, tally_digest(&t));
+        let mut t = sample();
+        t.ledger_sum[LedgerTerm::SurfaceTransmitted as usize] = 1;
         assert_ne!(a, tally_digest(&t));
         let mut t = sample();
         t.figures.photons[63] = 1;

@@ -7,10 +7,11 @@ use crate::config::ExpectConfig;
 use crate::constants::HC_W_S_NM;
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
+use crate::tally::moments::LEDGER_LEN;
 use crate::tally::{Estimate, LedgerTerm, LEDGER_TERMS};
 
 /// Ledger terms in storage order (`LEDGER_TERMS` names them).
-const TERMS: [LedgerTerm; 13] = LedgerTerm::ALL;
+const TERMS: [LedgerTerm; LEDGER_LEN] = LedgerTerm::ALL;
 
 /// What is tallied.
 #[derive(Clone, Debug, PartialEq)]

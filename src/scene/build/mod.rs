@@ -4,6 +4,7 @@
 //! objects into the scene's `hecs::World`; the tables the tracing stages index are then
 //! read out of that world (`entities::Tables`).
 
+mod bispectral;
 mod bodies;
 mod colour;
 mod detectors;

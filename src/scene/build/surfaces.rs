@@ -1,7 +1,8 @@
-//! `[surface.*]` -> opaque surface entities (plane, extent, reflectance per bin); then the
+//! `[surface.*]` -> opaque surface entities (plane, extent, reflectance per bin or a
+//! bispectral matrix); then the
 //! check that none lies inside a body.
 
-use crate::config::{Config, SurfaceConfig, SurfaceShape};
+use crate::config::{Config, SpectrumConfig, SurfaceConfig, SurfaceShape};
 use crate::geometry::Planar;
 use crate::scene::entities::{self, Name};
 use crate::scene::field::{fail, finite3, positive, positive2, required, FieldError};
@@ -20,17 +21,32 @@ pub fn spawn(
     for (name, s) in &c.surface {
         let p = format!("surface.{name}");
         let planar = planar(&p, s)?;
-        let f = format!("{p}.reflectance");
-        let reflectance = per_bin(&f, &s.reflectance, grid, dir)?;
-        if let Some(r) = reflectance.iter().find(|r| **r > 1.0 + 1e-12) {
-            return fail(f, format!("reaches {r}: a reflectance must be in [0, 1]"));
-        }
+        let (reflectance, bispectral) = match (&s.reflectance, &s.bispectral) {
+            (Some(r), None) => (reflectance(&p, r, grid, dir)?, None),
+            (None, Some(b)) => {
+                let m = super::bispectral::matrix(&format!("{p}.bispectral"), b, grid, dir)?;
+                (m.reflected_totals(), Some(std::sync::Arc::new(m)))
+            }
+            (Some(_), Some(_)) => {
+                return fail(
+                    format!("{p}.bispectral"),
+                    "give either reflectance (an opaque reflector) or bispectral (a fluorescent surface), not both",
+                )
+            }
+            (None, None) => {
+                return fail(
+                    format!("{p}.reflectance"),
+                    "missing: a surface needs reflectance, or bispectral for a fluorescent surface",
+                )
+            }
+        };
         let surface = OpaqueSurface {
             name: name.clone(),
             planar,
             reflectance,
             reflection: s.reflection,
             priority: s.priority,
+            bispectral,
         };
         world.spawn((Name::new("surface", name), surface));
     }
@@ -41,6 +57,21 @@ pub fn spawn(
         );
     }
     Ok(())
+}
+
+/// The reflectance of an opaque reflector, per bin, in [0, 1].
+fn reflectance(
+    p: &str,
+    r: &SpectrumConfig,
+    grid: &SpectralGrid,
+    dir: &Path,
+) -> Result<Vec<f64>, FieldError> {
+    let f = format!("{p}.reflectance");
+    let reflectance = per_bin(&f, r, grid, dir)?;
+    if let Some(r) = reflectance.iter().find(|r| **r > 1.0 + 1e-12) {
+        return fail(f, format!("reaches {r}: a reflectance must be in [0, 1]"));
+    }
+    Ok(reflectance)
 }
 
 fn planar(p: &str, s: &SurfaceConfig) -> Result<Planar, FieldError> {
