@@ -49,6 +49,7 @@
 // Per-bin loops index several parallel columns at once; iterator zips would hide that.
 #![allow(clippy::needless_range_loop)]
 
+pub mod characterise;
 pub mod cli;
 pub mod colour;
 pub mod config;

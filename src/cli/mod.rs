@@ -4,6 +4,7 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 pub mod bench;
+pub mod characterise;
 pub mod flags;
 pub mod merge;
 pub mod mie;
@@ -48,6 +49,9 @@ pub enum Command {
     /// Mie optics of one sphere: x, m, Q_ext, Q_sca, Q_abs, Q_back, g (and the phase
     /// function with --angles).
     Mie(mie::MieArgs),
+    /// Trace a thin film bin by bin and write its bispectral reflectance and transmittance
+    /// (the CSV a fluorescent [surface.X.bispectral] reads).
+    Characterise(characterise::CharacteriseArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -70,6 +74,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Optimise(a) => optimise::optimise(&a),
         Command::Mie(a) => mie::run(&a),
+        Command::Characterise(a) => characterise::characterise(&a),
     };
     match res {
         Ok(()) => 0,

@@ -48,10 +48,12 @@ impl BinnedMatrix {
                     any_t = true;
                     &mut transmitted
                 }
-                _ => return Err(format!(
+                _ => {
+                    return Err(format!(
                     "{}: the first column must be R (reflected) or T (transmitted), got '{way}'",
                     csv.at(row)
-                )),
+                ))
+                }
             };
             let in_nm = csv.number(row, 1)?;
             let k = centres_nm
