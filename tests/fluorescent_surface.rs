@@ -417,3 +417,19 @@ fn characterise_refuses_what_is_not_a_film() {
     let e = characterise(&request(a_box, Incidence::Diffuse)).unwrap_err();
     assert!(e.to_string().contains("body.f.shape"), "{e}");
 }
+
+#[test]
+fn the_bundled_remote_phosphor_twins_close_their_books() {
+    for (name, fluorescent) in [
+        ("remote_phosphor.toml", false),
+        ("remote_phosphor_surface.toml", true),
+    ] {
+        let scene = fluoray::scene::load(&configs().join(name), &["run.photons=3000".into()])
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let res = run(&scene, 2);
+        assert!(relative_imbalance(&res.tally).abs() < 1e-9, "{name}");
+        let flows = res.tally.ledger_value(LedgerTerm::SurfaceReflected)
+            + res.tally.ledger_value(LedgerTerm::SurfaceTransmitted);
+        assert_eq!(flows > 0.0, fluorescent, "{name}: surface flows {flows}");
+    }
+}

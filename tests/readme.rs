@@ -257,6 +257,8 @@ fn test_photons(sub: &str) -> Option<u64> {
         "run" => Some(4096),
         "sweep" | "bench" => Some(1000),
         "optimise" | "study" => Some(128),
+        // photons per incident bin (64 bins)
+        "characterise" => Some(100),
         _ => None,
     }
 }
