@@ -433,3 +433,58 @@ fn the_bundled_remote_phosphor_twins_close_their_books() {
         assert_eq!(flows > 0.0, fluorescent, "{name}: surface flows {flows}");
     }
 }
+
+#[test]
+fn one_digest_for_every_engine_and_thread_count() {
+    let scene = fluoray::scene::load(
+        &configs().join("remote_phosphor_surface.toml"),
+        &["run.photons=4096".into(), "run.batch_size=256".into()],
+    )
+    .unwrap();
+    let mut digests = Vec::new();
+    for engine in fluoray::engine::Engine::ALL {
+        for threads in [1, 2] {
+            let r =
+                fluoray::engine::trace(&scene, fluoray::engine::TraceOptions::new(engine, threads));
+            digests.push(fluoray::tally::tally_digest(&r.tally));
+        }
+    }
+    assert!(digests.iter().all(|d| *d == digests[0]), "{digests:?}");
+}
+
+#[test]
+fn the_characterise_command_writes_a_matrix_a_surface_reads_or_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let film = film_file(
+        dir.path(),
+        "[body.f]\nshape = \"slab\"\nz_min_mm = 0.0\nz_max_mm = 0.1\nrefractive_index = 1.5\n[body.f.scattering]\nmu_s_per_mm = 5.0\ng = 0.5\nfluorophore_absorption_per_mm = 1.0\n",
+        500,
+    );
+    let out = dir.path().join("film.csv");
+    let cmd = |film: &Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_fluoray"))
+            .arg("characterise")
+            .arg(film)
+            .arg("-o")
+            .arg(&out)
+            .args(["--threads", "1"])
+            .output()
+            .unwrap()
+    };
+    let o = cmd(&film);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("# bispectral"), "{text}");
+    let m = fluoray::fluorescence::BinnedMatrix::parse(&text, "film.csv").unwrap();
+    let grid = fluoray::spectrum::SpectralGrid::new(500.0, 520.0, 2).unwrap();
+    let b = m.on_grid(&grid, false).unwrap();
+    assert!(b.film && b.total.iter().all(|t| *t > 0.0 && *t <= 1.0));
+    // a bad film: exit 2, naming the file, and nothing written
+    std::fs::remove_file(&out).unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[body.f]\nshape = \"cylinder\"\n").unwrap();
+    let o = cmd(&bad);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.toml"));
+    assert!(!out.exists());
+}

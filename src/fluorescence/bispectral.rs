@@ -67,6 +67,12 @@ impl Bispectral {
                 acc += x;
                 cdf[k * 2 * nb + o] = if sum > 0.0 { acc / sum } else { 0.0 };
             }
+            // exactly 1 from the last possible outcome on, so rounding never lets a draw
+            // fall past it onto an outcome of zero probability
+            let last = t.iter().rposition(|x| *x > 0.0).map(|j| nb + j);
+            if let Some(last) = last.or_else(|| r.iter().rposition(|x| *x > 0.0)) {
+                cdf[k * 2 * nb + last..(k + 1) * 2 * nb].fill(1.0);
+            }
         }
         Ok(Self {
             bins: nb,
@@ -278,6 +284,18 @@ mod tests {
             let res = chi2_test(&counts, &expected, 5.0, 0.01, nb);
             assert!(res.passed, "incident bin {k}\n{}", res.table);
         }
+    }
+
+    #[test]
+    fn a_draw_next_to_one_lands_on_a_possible_outcome() {
+        // thirds do not sum to 1 exactly; the largest uniform below 1 must still pick one
+        let mut r = vec![0.0; 16];
+        r[0] = 0.1;
+        r[1] = 0.1;
+        r[2] = 0.1;
+        let m = Bispectral::new(&LAMBDA, r, Some(vec![0.0; 16]), false).unwrap();
+        let (way, j) = m.sample(0, 1.0 - f64::EPSILON / 2.0).unwrap();
+        assert_eq!((way, j), (Leaving::Reflected, 2));
     }
 
     #[test]
