@@ -147,15 +147,8 @@ fn strike_surface(
 ) -> bool {
     let nb = batch.bins;
     let s = &scene.surfaces[surface as usize];
-    if let Some(m) = &s.bispectral {
-        return super::surface_fluorescence::strike_fluorescent(
-            batch,
-            i,
-            scene,
-            m,
-            s.reflection,
-            exits,
-        );
+    if s.bispectral.is_some() {
+        return super::surface_fluorescence::strike(batch, i, scene, surface, exits);
     }
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     let mut kept = 0.0;

@@ -12,16 +12,18 @@ use crate::scene::Scene;
 use crate::tally::LedgerTerm;
 use glam::DVec3;
 
-/// Photon `i` on a surface with matrix `m` and angular behaviour `kind`; returns whether
-/// anything left the surface.
-pub fn strike_fluorescent(
+/// Photon `i` on fluorescent surface `surface` (one with a bispectral matrix); returns
+/// whether anything left the surface.
+pub fn strike(
     batch: &mut PhotonBatch,
     i: usize,
     scene: &Scene,
-    m: &Bispectral,
-    kind: ReflectionKind,
+    surface: u16,
     exits: &mut ExitBatch,
 ) -> bool {
+    let s = &scene.surfaces[surface as usize];
+    let m = s.bispectral.as_deref().expect("a fluorescent surface");
+    let kind = s.reflection;
     let w = batch.weight[i];
     let outcome = if scene.run.estimator == Estimator::Monochromatic {
         pick_in_bin(batch, i, m)
