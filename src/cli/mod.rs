@@ -5,6 +5,7 @@
 
 pub mod bench;
 pub mod colour;
+pub mod characterise;
 pub mod flags;
 pub mod merge;
 pub mod mie;
@@ -54,6 +55,9 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Colour of a tabulated spectrum: xy, u'v', CCT, Duv, Ra, R9, Rf, Rg, lm/W, ANSI bin.
     Colour(colour::ColourArgs),
+    /// Trace a thin film bin by bin and write its bispectral reflectance and transmittance
+    /// (the CSV a fluorescent [surface.X.bispectral] reads).
+    Characterise(characterise::CharacteriseArgs),
 }
 
 /// Parse argv and run; returns the process exit code.
@@ -78,6 +82,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Mie(a) => mie::run(&a),
         Command::Plan(a) => plan::plan(&a),
         Command::Colour(a) => colour::run(&a),
+        Command::Characterise(a) => characterise::characterise(&a),
     };
     match res {
         Ok(()) => 0,

@@ -9,6 +9,7 @@ pub mod interact;
 pub mod refract;
 pub mod roulette;
 pub mod spectral_flight;
+pub mod surface_fluorescence;
 pub mod transport;
 
 use crate::constants::HC_W_S_NM;

@@ -147,6 +147,9 @@ fn strike_surface(
 ) -> bool {
     let nb = batch.bins;
     let s = &scene.surfaces[surface as usize];
+    if s.bispectral.is_some() {
+        return super::surface_fluorescence::strike(batch, i, scene, surface, exits);
+    }
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     let mut kept = 0.0;
     for (x, r) in row.iter_mut().zip(&s.reflectance) {
