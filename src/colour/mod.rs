@@ -30,6 +30,7 @@ pub mod spd;
 pub mod srgb;
 pub mod tables;
 pub mod tables_5nm;
+pub mod uv_spread;
 pub mod white;
 pub mod xyz;
 

@@ -435,6 +435,19 @@ pub struct DetectorConfig {
     /// escape_hemisphere: which way the escaping light travels.
     #[serde(default)]
     pub hemisphere: Option<Hemisphere>,
+    /// far_field: step between vertical (polar) angles, 0-180 degrees from +z (default 5).
+    #[serde(default)]
+    pub polar_step_deg: Option<f64>,
+    /// far_field: step between horizontal (azimuth) angles from +x (default 15; 360: one
+    /// rotationally averaged plane).
+    #[serde(default)]
+    pub azimuth_step_deg: Option<f64>,
+    /// far_field: also write NAME.ies (IES LM-63-2019).
+    #[serde(default)]
+    pub ies: Option<bool>,
+    /// far_field: also write NAME.ldt (EULUMDAT).
+    #[serde(default)]
+    pub ldt: Option<bool>,
 }
 
 /// The half-space of directions an escape_hemisphere detector collects (as written; the
@@ -461,6 +474,9 @@ pub enum DetectorKind {
     /// part (never scattered: specular reflection, unscattered transmission) and its
     /// diffuse part separately.
     EscapeHemisphere,
+    /// Luminous intensity and colour of light leaving the scene, by vertical and horizontal
+    /// angle (a goniophotometer at infinity).
+    FarField,
 }
 
 /// A body face as written; the build converts it to `geometry::Face`.

@@ -144,6 +144,27 @@ pub fn write_angles(
     crate::io::write_atomic(path, s.as_bytes())
 }
 
+/// `<far_field>.csv`: per direction, vertical and horizontal angle (degrees), luminous
+/// intensity (cd) with its standard error, and CIE 1976 u'v'.
+pub fn write_far_field(ff: &super::far_field::FarField, path: &Path) -> Result<(), Error> {
+    let mut s =
+        String::from("vertical_deg,horizontal_deg,intensity_cd,intensity_cd_se,u_prime,v_prime\n");
+    for (k, h) in ff.horizontal_angles_deg.iter().enumerate() {
+        for (j, v) in ff.vertical_angles_deg.iter().enumerate() {
+            let uv = ff.u_prime_v_prime[k][j].unwrap_or([f64::NAN; 2]);
+            let _ = writeln!(
+                s,
+                "{v:.4},{h:.4},{:.6e},{},{},{}",
+                ff.candela[k][j],
+                finite_or_empty(ff.candela_std_error[k][j], |x| format!("{x:.3e}")),
+                finite_or_empty(uv[0], |x| format!("{x:.5}")),
+                finite_or_empty(uv[1], |x| format!("{x:.5}"))
+            );
+        }
+    }
+    crate::io::write_atomic(path, s.as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

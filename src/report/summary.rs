@@ -47,8 +47,13 @@ pub struct Summary {
     pub colour: ColourSummary,
     pub detectors: BTreeMap<String, DetectorSummary>,
     /// Every figure (built-in blocks, detectors, their direct/diffuse parts and angle bins,
-    /// the central zone): power, flux and chromaticity, each with its standard error.
+    /// the central zone): power, flux and chromaticity, each with its standard error. The
+    /// far fields' per-direction figures are in `far_field` instead.
     pub figures: BTreeMap<String, FigureColour>,
+    /// Each far_field detector: intensity (cd) per direction, lumens, peak, colour over
+    /// angle (report/far_field.rs).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub far_field: BTreeMap<String, super::far_field::FarField>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
     pub profile: super::profile::Profile,
@@ -237,6 +242,7 @@ pub fn summarise_with(
             crate::tally::DetectorSpec::SurfaceSpectrum { .. } => "surface_spectrum",
             crate::tally::DetectorSpec::EscapeAngle { .. } => "escape_angle",
             crate::tally::DetectorSpec::EscapeHemisphere { .. } => "escape_hemisphere",
+            crate::tally::DetectorSpec::FarField { .. } => "far_field",
         };
         detectors.insert(
             d.name.clone(),
@@ -284,6 +290,7 @@ pub fn summarise_with(
         .figures
         .index("escaped")
         .and_then(|f| figure_colour(t, f));
+    let far_field_cells = super::far_field::cell_and_ring_figures(scene);
     Summary {
         fluoray_version: env!("CARGO_PKG_VERSION"),
         scene: scene.name.clone(),
@@ -321,7 +328,14 @@ pub fn summarise_with(
             .names
             .iter()
             .enumerate()
+            .filter(|(f, _)| !far_field_cells.contains(f))
             .filter_map(|(f, name)| Some((name.clone(), figure_colour(t, f)?)))
+            .collect(),
+        far_field: scene
+            .layout
+            .detectors
+            .iter()
+            .filter_map(|d| Some((d.name.clone(), super::far_field::far_field(scene, t, d)?)))
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
         interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,

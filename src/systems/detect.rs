@@ -1,5 +1,5 @@
 //! Detection: bin one batch's exit records into its statistical blocks' tallies (maps, face
-//! spectra, escape by angle and by hemisphere (direct and diffuse apart), built-in
+//! spectra, escape by angle, by hemisphere and by far-field direction (direct and diffuse apart), built-in
 //! escaped/direct/emitted spectra) and figures (power and XYZ per detector and central
 //! zone), and add each block to the run. Records are taken photon by photon, in event order,
 //! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
@@ -55,6 +55,10 @@ fn bin_record(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally
                         if up == (hemisphere == Hemisphere::Up) {
                             tally.add(d.first_block + exits.diffuse[r] as usize, row);
                         }
+                    }
+                    DetectorSpec::FarField { .. } => {
+                        let grid = d.spec.far_field_grid().expect("a far field");
+                        tally.add(d.first_block + grid.cell_of(exits.dir[r]), row);
                     }
                     _ => {}
                 }

@@ -36,6 +36,15 @@ pub enum DetectorSpec {
     /// Spectrum leaving the scene into one hemisphere: block 0 its direct (never
     /// scattered) part, block 1 its diffuse part.
     EscapeHemisphere { hemisphere: Hemisphere },
+    /// Spectrum leaving the scene per direction cell of a far-field grid
+    /// (`far_field::FarFieldGrid`, blocks vertical-major), and whether the report also
+    /// writes IES LM-63 and EULUMDAT files of it.
+    FarField {
+        polar_steps: usize,
+        azimuth_steps: usize,
+        ies: bool,
+        ldt: bool,
+    },
 }
 
 /// The pixel grid of a surface map: `nx` x `ny` pixels covering [x0, x1] x [y0, y1] mm,
@@ -133,6 +142,22 @@ impl DetectorSpec {
             DetectorSpec::SurfaceSpectrum { .. } => 1,
             DetectorSpec::EscapeAngle { bins } => bins,
             DetectorSpec::EscapeHemisphere { .. } => 2,
+            DetectorSpec::FarField { .. } => self.far_field_grid().expect("far field").cells(),
+        }
+    }
+
+    /// A far_field detector's direction grid.
+    pub fn far_field_grid(&self) -> Option<super::far_field::FarFieldGrid> {
+        match *self {
+            DetectorSpec::FarField {
+                polar_steps,
+                azimuth_steps,
+                ..
+            } => Some(super::far_field::FarFieldGrid {
+                polar_steps,
+                azimuth_steps,
+            }),
+            _ => None,
         }
     }
 }

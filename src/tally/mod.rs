@@ -4,6 +4,7 @@
 
 pub mod codec;
 pub mod digest;
+pub mod far_field;
 pub mod figures;
 pub mod file;
 pub mod fixed;

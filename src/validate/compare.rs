@@ -225,9 +225,9 @@ pub fn compare(case: &str, a: &Arm, b: &Arm, max_abs_z: f64) -> Vec<Check> {
                 spectra.push((format!("{}.direct", d.name), vec![blocks[0]]));
                 spectra.push((format!("{}.diffuse", d.name), vec![blocks[1]]));
             }
-            // maps: pixels x bins are too thin to compare cell by cell; their totals are
+            // maps and far fields: pixels (directions) x bins are too thin to compare cell by cell; their totals are
             // figures
-            DetectorSpec::SurfaceMap { .. } => {}
+            DetectorSpec::SurfaceMap { .. } | DetectorSpec::FarField { .. } => {}
         }
     }
     for (name, blocks) in spectra {

@@ -6,6 +6,7 @@ use crate::geometry::{Face, Shape};
 use crate::scene::entities::{Name, Order};
 use crate::scene::field::{fail, required, FieldError};
 use crate::scene::Body;
+use crate::tally::far_field::{cell_figure, ring_figure};
 use crate::tally::layout::{Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT};
 use crate::tally::{DetectorSpec, FigureSet, TallyLayout};
 
@@ -33,6 +34,16 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
                     &format!("{}[{a}]", d.name),
                     std::iter::once(d.first_block + a),
                 );
+            }
+        }
+        if let Some(g) = d.spec.far_field_grid() {
+            // a figure per direction (intensity, colour) and per ring of vertical angle
+            for j in 0..g.vertical_angles() {
+                let ring = d.first_block + j * g.azimuth_steps;
+                for k in 0..g.azimuth_steps {
+                    figures.add(&cell_figure(&d.name, j, k), std::iter::once(ring + k));
+                }
+                figures.add(&ring_figure(&d.name, j), ring..ring + g.azimuth_steps);
             }
         }
         if let DetectorSpec::EscapeHemisphere { .. } = d.spec {
@@ -131,8 +142,73 @@ fn surface_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorS
     })
 }
 
+/// The number of steps of `step_deg` in `span_deg`, refused unless it divides the span.
+fn steps(field: String, step_deg: f64, span_deg: f64, max_step: f64) -> Result<usize, FieldError> {
+    let n = (span_deg / step_deg).round();
+    if !(step_deg > 0.0 && step_deg <= max_step) || (n * step_deg - span_deg).abs() > 1e-9 {
+        return fail(
+            field,
+            format!("= {step_deg}: must divide {span_deg} degrees into whole steps of at most {max_step}"),
+        );
+    }
+    if n > 3600.0 {
+        return fail(field, format!("= {step_deg}: at most 3600 steps"));
+    }
+    Ok(n as usize)
+}
+
+/// Most direction cells of a far field: each carries a figure (4 sums x 64 groups).
+const MAX_FAR_FIELD_CELLS: usize = 20_000;
+
+fn far_field(p: &str, d: &DetectorConfig) -> Result<DetectorSpec, FieldError> {
+    let polar_step_deg = d.polar_step_deg.unwrap_or(5.0);
+    let polar_steps = steps(format!("{p}.polar_step_deg"), polar_step_deg, 180.0, 90.0)?;
+    let azimuth_steps = steps(
+        format!("{p}.azimuth_step_deg"),
+        d.azimuth_step_deg.unwrap_or(15.0),
+        360.0,
+        360.0,
+    )?;
+    if (polar_steps + 1) * azimuth_steps > MAX_FAR_FIELD_CELLS {
+        return fail(
+            format!("{p}.polar_step_deg"),
+            format!(
+                "= {polar_step_deg}: {} x {azimuth_steps} directions, more than \
+                 {MAX_FAR_FIELD_CELLS}: use coarser steps",
+                polar_steps + 1
+            ),
+        );
+    }
+    Ok(DetectorSpec::FarField {
+        polar_steps,
+        azimuth_steps,
+        ies: d.ies.unwrap_or(false),
+        ldt: d.ldt.unwrap_or(false),
+    })
+}
+
+/// Refuse the far_field fields on other kinds, where they would be silently ignored.
+fn far_field_fields_only_there(p: &str, d: &DetectorConfig) -> Result<(), FieldError> {
+    if d.kind == DetectorKind::FarField {
+        return Ok(());
+    }
+    for (name, set) in [
+        ("polar_step_deg", d.polar_step_deg.is_some()),
+        ("azimuth_step_deg", d.azimuth_step_deg.is_some()),
+        ("ies", d.ies.is_some()),
+        ("ldt", d.ldt.is_some()),
+    ] {
+        if set {
+            return fail(format!("{p}.{name}"), "applies to far_field detectors only");
+        }
+    }
+    Ok(())
+}
+
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
+    far_field_fields_only_there(p, d)?;
     Ok(match d.kind {
+        DetectorKind::FarField => far_field(p, d)?,
         DetectorKind::SurfaceMap => surface_map(p, d, bodies)?,
         DetectorKind::SurfaceSpectrum => {
             let (bi, b) = body_of(p, d, bodies)?;

@@ -41,6 +41,9 @@ pub fn check(layout: &TallyLayout) -> Result<(), FieldError> {
         Some(d) if matches!(d.spec, DetectorSpec::EscapeAngle { .. }) => {
             format!("detector.{}.bins", d.name)
         }
+        Some(d) if matches!(d.spec, DetectorSpec::FarField { .. }) => {
+            format!("detector.{}.polar_step_deg", d.name)
+        }
         _ => "grid.bins".to_string(),
     };
     fail(
