@@ -116,7 +116,7 @@ fn zonal_lumens(v: &[f64], h: &[f64], cd: &[Vec<f64>]) -> f64 {
     }
     let np = planes.len();
     let mut lm = 0.0;
-    for (i, plane) in planes.iter().enumerate() {
+    for i in 0..np {
         let width_deg = if np == 1 {
             360.0
         } else {
@@ -128,7 +128,6 @@ fn zonal_lumens(v: &[f64], h: &[f64], cd: &[Vec<f64>]) -> f64 {
             };
             0.5 * (next - prev)
         };
-        let _ = plane;
         for j in 0..v.len() {
             let lo = if j == 0 {
                 v[0]
@@ -165,7 +164,7 @@ fn parse_ldt(text: &str) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>, f64) {
     let g: Vec<f64> = (0..ng).map(|k| num(i + k)).collect();
     i += ng;
     let planes = if isym == 1 { 1 } else { mc };
-    assert_eq!(isym == 0 || isym == 1, true, "no other symmetry written");
+    assert!(isym == 0 || isym == 1, "no other symmetry written");
     let cd = (0..planes)
         .map(|p| {
             (0..ng)
