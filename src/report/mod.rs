@@ -8,6 +8,7 @@ pub mod font;
 pub mod from_tally;
 pub mod ies;
 pub mod lighting;
+pub mod map_figures;
 pub mod map_image;
 pub mod polar_plot;
 pub mod profile;
@@ -61,6 +62,7 @@ pub fn write_outputs_of(
                     d,
                     &csv::output_path(out_dir, &d.name, "csv")?,
                 )?;
+                map_figures::write_map_figures(scene, &result.tally, d, out_dir)?;
             }
             crate::tally::DetectorSpec::EscapeAngle { .. } => {
                 csv::write_angles(

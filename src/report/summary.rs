@@ -54,6 +54,10 @@ pub struct Summary {
     /// angle (report/far_field.rs).
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub far_field: BTreeMap<String, super::far_field::FarField>,
+    /// Each surface map's spatial colour uniformity and peak luminance
+    /// (report/map_figures.rs).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub map_colour: BTreeMap<String, super::map_figures::MapColour>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
     pub profile: super::profile::Profile,
@@ -336,6 +340,15 @@ pub fn summarise_with(
             .detectors
             .iter()
             .filter_map(|d| Some((d.name.clone(), super::far_field::far_field(scene, t, d)?)))
+            .collect(),
+        map_colour: scene
+            .layout
+            .detectors
+            .iter()
+            .filter_map(|d| {
+                let m = super::map_figures::photometry(scene, t, d)?;
+                Some((d.name.clone(), m.colour()))
+            })
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
         interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,
