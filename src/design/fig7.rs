@@ -1,7 +1,9 @@
 //! fig7 (the paper's Fig. 7): the top-surface colour maps of a sweep side by side. Top row:
 //! each normalised to its own maximum, as in the paper, so the spreading of the spot shows;
-//! bottom row: all on one common scale (the brightest pixel of the whole sweep), so the loss
-//! of brightness with concentration shows.
+//! bottom row: all on one common luminance scale (the pixel of the sweep with the highest
+//! luminance Y shows at Y = 1), so the change of brightness with concentration shows as the
+//! eye would see it. (Scaling by the largest RGB channel made the bare blue die, whose B
+//! channel is large at little luminance, look brightest.)
 
 use super::point::MapImage;
 use crate::colour::srgb8;
@@ -23,6 +25,15 @@ fn max_channel(m: &MapImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Relative luminance of linear sRGB: the Y row of the IEC 61966-2-1 RGB-to-XYZ matrix.
+fn luminance(rgb: [f64; 3]) -> f64 {
+    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+}
+
+fn max_luminance(m: &MapImage) -> f64 {
+    m.px.iter().map(|&p| luminance(p)).fold(0.0, f64::max)
+}
+
 /// Write fig7.png for the maps of `values` (one per value, same grid).
 pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> Result<(), Error> {
     ensure_font();
@@ -30,7 +41,7 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
     let tile = TILE_PX;
     let w = MARGIN + n * (tile + MARGIN);
     let h = 2 * (TITLE_H + LABEL_H + tile) + 2 * MARGIN;
-    let common = maps.iter().map(max_channel).fold(0.0, f64::max);
+    let common = maps.iter().map(max_luminance).fold(0.0, f64::max);
     let short = key.rsplit('.').next().unwrap_or(key);
     let mut buf = vec![0u8; (w * h * 3) as usize];
     let fail = |e: String| Error::runtime(format!("{}: cannot draw: {e}", path.display()));
@@ -45,7 +56,7 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
             let text = if row == 0 {
                 format!("Top surface vs {key}: each image normalised to its own maximum")
             } else {
-                "The same on one common scale (brightest pixel of the sweep): the brightness loss"
+                "The same on one common luminance scale (peak luminance of the sweep = 1)"
                     .to_string()
             };
             root.draw(&Text::new(
@@ -57,15 +68,18 @@ pub fn write_fig7(key: &str, values: &[f64], maps: &[MapImage], path: &Path) -> 
             for (i, (m, v)) in maps.iter().zip(values).enumerate() {
                 let x0 = MARGIN + i as u32 * (tile + MARGIN);
                 let ty = y0 + TITLE_H;
-                let own = max_channel(m);
                 let lab = if row == 0 {
                     format!("{short} = {v}")
                 } else {
-                    format!("peak {:.3}", if common > 0.0 { own / common } else { 0.0 })
+                    let own = max_luminance(m);
+                    format!(
+                        "peak L {:.3}",
+                        if common > 0.0 { own / common } else { 0.0 }
+                    )
                 };
                 root.draw(&Text::new(lab, (x0 as i32, ty as i32 + 2), label.clone()))
                     .map_err(e)?;
-                let norm = if row == 0 { own } else { common };
+                let norm = if row == 0 { max_channel(m) } else { common };
                 let iy0 = ty + LABEL_H;
                 for py in 0..tile {
                     for px in 0..tile {

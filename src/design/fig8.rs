@@ -1,5 +1,8 @@
 //! fig8 (the paper's Fig. 8): linear R, G, B of the central zone (left axis) and the
-//! deviation from white d (eq. 7, right axis) against the swept value, as PNG and SVG.
+//! deviation from white d (eq. 7, right axis, with error bars of one jackknife standard
+//! error) against the swept value, as PNG and SVG. R, G, B are the linear sRGB of the zone's
+//! mean luminous exitance, so that 0.2126 R + 0.7152 G + 0.0722 B (the matrix's Y row) is
+//! that exitance in lm/mm^2: the left axis's "lm/mm² scale".
 
 use super::DesignPoint;
 use crate::error::Error;
@@ -32,15 +35,22 @@ fn draw<DB: DrawingBackend>(
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
     let xs = range_of(points.iter().map(|p| p.value));
-    let x_range =
-        xs.0.min(points[0].value)..points.iter().map(|p| p.value).fold(f64::MIN, f64::max);
+    let (x_lo, x_hi) = (
+        xs.0.min(points[0].value),
+        points.iter().map(|p| p.value).fold(f64::MIN, f64::max),
+    );
+    let x_range = x_lo..x_hi;
     let (_, rgb_hi) = range_of(points.iter().flat_map(|p| p.rgb));
     let rgb_lo = points
         .iter()
         .flat_map(|p| p.rgb)
         .filter(|v| v.is_finite())
         .fold(0.0, f64::min);
-    let (_, d_hi) = range_of(points.iter().filter_map(|p| p.d));
+    let (_, d_hi) = range_of(
+        points
+            .iter()
+            .filter_map(|p| Some(p.d? + p.d_std_error.filter(|e| e.is_finite()).unwrap_or(0.0))),
+    );
     let mut chart = ChartBuilder::on(&root)
         .caption(
             "Central zone: linear R, G, B and deviation from white d",
@@ -56,7 +66,7 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .x_desc(key)
-        .y_desc("linear sRGB (lm/mm² scale)")
+        .y_desc("linear sRGB of the mean exitance (Y in lm/mm²)")
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .light_line_style(RGBColor(235, 235, 235))
@@ -64,7 +74,7 @@ fn draw<DB: DrawingBackend>(
         .map_err(err)?;
     chart
         .configure_secondary_axes()
-        .y_desc("d (eq. 7)")
+        .y_desc("d (eq. 7) ± 1 s.e.")
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()
@@ -97,6 +107,23 @@ fn draw<DB: DrawingBackend>(
     chart
         .draw_secondary_series(d.iter().map(|&p| TriangleMarker::new(p, 5, BLACK.filled())))
         .map_err(err)?;
+    // error bars: d +- one standard error, with short caps
+    let cap = 0.006 * (x_hi - x_lo);
+    for p in points {
+        let (Some(d), Some(se)) = (p.d, p.d_std_error.filter(|e| e.is_finite())) else {
+            continue;
+        };
+        let (x, lo, hi) = (p.value, d - se, d + se);
+        for seg in [
+            vec![(x, lo), (x, hi)],
+            vec![(x - cap, lo), (x + cap, lo)],
+            vec![(x - cap, hi), (x + cap, hi)],
+        ] {
+            chart
+                .draw_secondary_series(std::iter::once(PathElement::new(seg, BLACK)))
+                .map_err(err)?;
+        }
+    }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperMiddle)

@@ -77,7 +77,9 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
     crate::io::write_atomic(path, s.as_bytes())
 }
 
-/// `<map>.csv`: per pixel centre (mm), power (W) and CIE XYZ.
+/// `<map>.csv`: per pixel centre (mm), power (W), CIE XYZ (W, colour-matching weighted),
+/// luminous exitance (lm/mm^2), the Lambertian-equivalent luminance (cd/m^2, exitance / pi:
+/// report/map_figures.rs) and u'v'.
 pub fn write_map(
     scene: &Scene,
     t: &RunTally,
@@ -87,16 +89,26 @@ pub fn write_map(
     let Some(grid) = slot.spec.map_grid() else {
         return Ok(());
     };
-    let mut s = String::from("x_mm,y_mm,power_w,X,Y,Z\n");
+    let mut s = String::from(
+        "x_mm,y_mm,power_w,X_w,Y_w,Z_w,exitance_lm_per_mm2,luminance_cd_per_m2,u_prime,v_prime\n",
+    );
+    let area_mm2 = grid.pixel_area_mm2();
     for p in 0..grid.pixels() {
         let cells = &t.block(slot.first_block + p);
         let xyz = scene.cmf.xyz(cells);
         let power: f64 = cells.iter().sum();
         let (cx, cy) = grid.centre_mm(p);
+        let exitance = crate::colour::KM_LM_PER_W * xyz.y / area_mm2;
+        let uv = xyz.uv_prime().unwrap_or([f64::NAN; 2]);
         let _ = writeln!(
             s,
-            "{cx:.5},{cy:.5},{power:.6e},{:.6e},{:.6e},{:.6e}",
-            xyz.x, xyz.y, xyz.z
+            "{cx:.5},{cy:.5},{power:.6e},{:.6e},{:.6e},{:.6e},{exitance:.6e},{:.6e},{},{}",
+            xyz.x,
+            xyz.y,
+            xyz.z,
+            exitance * 1e6 / std::f64::consts::PI,
+            finite_or_empty(uv[0], |v| format!("{v:.5}")),
+            finite_or_empty(uv[1], |v| format!("{v:.5}"))
         );
     }
     crate::io::write_atomic(path, s.as_bytes())

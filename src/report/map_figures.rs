@@ -332,3 +332,27 @@ pub fn write_map_figures(
         &path("delta_uv")?,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn palettes_end_on_their_stops_and_ranges_ignore_outliers() {
+        assert_eq!(colour_at(&VIRIDIS, 0.0), RGBColor(68, 1, 84));
+        assert_eq!(colour_at(&VIRIDIS, 1.0), RGBColor(253, 231, 37));
+        assert_eq!(colour_at(&VIRIDIS, 7.0), RGBColor(253, 231, 37));
+        // halfway between stops 0 and 1 of a two-stop map
+        assert_eq!(
+            colour_at(&[(0, 0, 0), (200, 100, 50)], 0.5),
+            RGBColor(100, 50, 25)
+        );
+        let mut v: Vec<Option<f64>> = (0..100).map(|i| Some(i as f64)).collect();
+        v.push(Some(1e9));
+        v.push(None);
+        assert_eq!(colour_range(&v, false), (0.0, 1e9));
+        let (lo, hi) = colour_range(&v, true);
+        assert!(lo == 2.0 && hi == 98.0, "{lo} {hi}");
+        assert_eq!(colour_range(&[None], true), (0.0, 1.0));
+    }
+}
