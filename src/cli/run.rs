@@ -127,6 +127,19 @@ pub fn print_summary(scene: &Scene, summary: &crate::report::Summary) {
             c.power_w, c.flux_lm, c.xy[0], c.xy[1]
         );
     }
+    for (name, f) in &summary.far_field {
+        let c = &f.colour_over_angle;
+        eprintln!(
+            "far field {name}: {:.4} lm from the intensities, peak {:.4} +- {:.4} cd at {} deg / C{}; largest ring Delta u'v' {} (limit {})",
+            f.flux_lm,
+            f.peak.candela,
+            f.peak.candela_std_error,
+            f.peak.vertical_deg,
+            f.peak.horizontal_deg,
+            c.max_delta_u_prime_v_prime.zip(c.max_delta_u_prime_v_prime_std_error).map_or("-".into(), |(d, e)| format!("{d:.4} +- {e:.4}")),
+            c.energy_star_limit
+        );
+    }
     for w in &summary.warnings {
         eprintln!("{w}");
     }
