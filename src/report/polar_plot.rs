@@ -139,11 +139,17 @@ fn draw_polar<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw_colour<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    ff: &FarField,
-) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+/// What the colour panel draws: CCT and (Delta u'v', its error) against the vertical angle
+/// of the rings in the beam, the last vertical angle, the CCT span and the Delta u'v' top.
+struct ColourSeries {
+    cct: Vec<(f64, f64)>,
+    du: Vec<(f64, f64, f64)>,
+    x_hi: f64,
+    c_range: (f64, f64),
+    d_hi: f64,
+}
+
+fn colour_series(ff: &FarField) -> ColourSeries {
     let beam: Vec<_> = ff.rings.iter().filter(|r| r.in_beam).collect();
     let cct: Vec<(f64, f64)> = beam
         .iter()
@@ -176,6 +182,27 @@ fn draw_colour<DB: DrawingBackend>(
         .map(|p| p.1 + p.2)
         .fold(super::far_field::ENERGY_STAR_DELTA_UV, f64::max)
         * 1.15;
+    ColourSeries {
+        cct,
+        du,
+        x_hi,
+        c_range: (c_lo, c_hi),
+        d_hi,
+    }
+}
+
+fn draw_colour<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    ff: &FarField,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let ColourSeries {
+        cct,
+        du,
+        x_hi,
+        c_range: (c_lo, c_hi),
+        d_hi,
+    } = colour_series(ff);
     let mut chart = ChartBuilder::on(area)
         .caption(
             "Colour over angle (rings with I >= 10 % of the peak)",
