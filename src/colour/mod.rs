@@ -40,6 +40,7 @@ pub mod srgb;
 pub mod tables;
 pub mod tables_5nm;
 pub mod tm30;
+pub mod uv_spread;
 pub mod white;
 pub mod xyz;
 

@@ -84,7 +84,9 @@ pub fn write_spectra(scene: &Scene, t: &RunTally, path: &Path) -> Result<(), Err
     crate::io::write_atomic(path, s.as_bytes())
 }
 
-/// `<map>.csv`: per pixel centre (mm), power (W) and CIE XYZ.
+/// `<map>.csv`: per pixel centre (mm), power (W), CIE XYZ (W, colour-matching weighted),
+/// luminous exitance (lm/mm^2), the Lambertian-equivalent luminance (cd/m^2, exitance / pi:
+/// report/map_figures.rs) and u'v'.
 pub fn write_map(
     scene: &Scene,
     t: &RunTally,
@@ -94,16 +96,26 @@ pub fn write_map(
     let Some(grid) = slot.spec.map_grid() else {
         return Ok(());
     };
-    let mut s = String::from("x_mm,y_mm,power_w,X,Y,Z\n");
+    let mut s = String::from(
+        "x_mm,y_mm,power_w,X_w,Y_w,Z_w,exitance_lm_per_mm2,luminance_cd_per_m2,u_prime,v_prime\n",
+    );
+    let area_mm2 = grid.pixel_area_mm2();
     for p in 0..grid.pixels() {
         let cells = &t.block(slot.first_block + p);
         let xyz = scene.cmf.xyz(cells);
         let power: f64 = cells.iter().sum();
         let (cx, cy) = grid.centre_mm(p);
+        let exitance = crate::colour::KM_LM_PER_W * xyz.y / area_mm2;
+        let uv = xyz.uv_prime().unwrap_or([f64::NAN; 2]);
         let _ = writeln!(
             s,
-            "{cx:.5},{cy:.5},{power:.6e},{:.6e},{:.6e},{:.6e}",
-            xyz.x, xyz.y, xyz.z
+            "{cx:.5},{cy:.5},{power:.6e},{:.6e},{:.6e},{:.6e},{exitance:.6e},{:.6e},{},{}",
+            xyz.x,
+            xyz.y,
+            xyz.z,
+            exitance * 1e6 / std::f64::consts::PI,
+            finite_or_empty(uv[0], |v| format!("{v:.5}")),
+            finite_or_empty(uv[1], |v| format!("{v:.5}"))
         );
     }
     crate::io::write_atomic(path, s.as_bytes())
@@ -147,6 +159,27 @@ pub fn write_angles(
             finite_or_empty(xy[0], |v| format!("{v:.5}")),
             finite_or_empty(xy[1], |v| format!("{v:.5}"))
         );
+    }
+    crate::io::write_atomic(path, s.as_bytes())
+}
+
+/// `<far_field>.csv`: per direction, vertical and horizontal angle (degrees), luminous
+/// intensity (cd) with its standard error, and CIE 1976 u'v'.
+pub fn write_far_field(ff: &super::far_field::FarField, path: &Path) -> Result<(), Error> {
+    let mut s =
+        String::from("vertical_deg,horizontal_deg,intensity_cd,intensity_cd_se,u_prime,v_prime\n");
+    for (k, h) in ff.horizontal_angles_deg.iter().enumerate() {
+        for (j, v) in ff.vertical_angles_deg.iter().enumerate() {
+            let uv = ff.u_prime_v_prime[k][j].unwrap_or([f64::NAN; 2]);
+            let _ = writeln!(
+                s,
+                "{v:.4},{h:.4},{:.6e},{},{},{}",
+                ff.candela[k][j],
+                finite_or_empty(ff.candela_std_error[k][j], |x| format!("{x:.3e}")),
+                finite_or_empty(uv[0], |x| format!("{x:.5}")),
+                finite_or_empty(uv[1], |x| format!("{x:.5}"))
+            );
+        }
     }
     crate::io::write_atomic(path, s.as_bytes())
 }

@@ -36,6 +36,15 @@ pub enum DetectorSpec {
     /// Spectrum leaving the scene into one hemisphere: block 0 its direct (never
     /// scattered) part, block 1 its diffuse part.
     EscapeHemisphere { hemisphere: Hemisphere },
+    /// Spectrum leaving the scene per direction cell of a far-field grid
+    /// (`far_field::FarFieldGrid`, blocks vertical-major), and whether the report also
+    /// writes IES LM-63 and EULUMDAT files of it.
+    FarField {
+        polar_steps: usize,
+        azimuth_steps: usize,
+        ies: bool,
+        ldt: bool,
+    },
     /// Spectra leaving each of the six faces of box `body` (whose sides lie at x0, x1, y0,
     /// y1 mm), direct and diffuse apart: block `2 f + diffuse` for face f of `BOX_FACES`.
     BoxFaces {
@@ -169,6 +178,22 @@ impl DetectorSpec {
             DetectorSpec::EscapeAngle { bins } => bins,
             DetectorSpec::EscapeHemisphere { .. } => 2,
             DetectorSpec::BoxFaces { .. } => 2 * BOX_FACES.len(),
+            DetectorSpec::FarField { .. } => self.far_field_grid().expect("far field").cells(),
+        }
+    }
+
+    /// A far_field detector's direction grid.
+    pub fn far_field_grid(&self) -> Option<super::far_field::FarFieldGrid> {
+        match *self {
+            DetectorSpec::FarField {
+                polar_steps,
+                azimuth_steps,
+                ..
+            } => Some(super::far_field::FarFieldGrid {
+                polar_steps,
+                azimuth_steps,
+            }),
+            _ => None,
         }
     }
 }
