@@ -4,8 +4,8 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 pub mod bench;
-pub mod colour;
 pub mod characterise;
+pub mod colour;
 pub mod flags;
 pub mod merge;
 pub mod mie;

@@ -65,9 +65,9 @@ pub fn spectral_axis() -> Vec<Spectral> {
         Estimator::Monochromatic,
         Estimator::Hero,
     ]
-        .into_iter()
-        .flat_map(line)
-        .collect()
+    .into_iter()
+    .flat_map(line)
+    .collect()
 }
 
 /// The axis point labelled `label`.
