@@ -47,6 +47,32 @@ impl HeroLanes {
         )
     }
 
+    /// Overwrite photon `d`'s rows with photon `k`'s of `src` (a lane refilled in place).
+    pub fn copy_row_from(&mut self, d: usize, src: &HeroLanes, k: usize) {
+        let l = src.lanes;
+        if l == 0 {
+            return;
+        }
+        self.lanes = l;
+        let (from, to) = (k * l..(k + 1) * l, d * l..(d + 1) * l);
+        self.bin[to.clone()].copy_from_slice(&src.bin[from.clone()]);
+        self.share[to.clone()].copy_from_slice(&src.share[from.clone()]);
+        self.mis[to].copy_from_slice(&src.mis[from]);
+    }
+
+    /// Append photon `k`'s rows of `src` (a lane appended at refill).
+    pub fn push_row_from(&mut self, src: &HeroLanes, k: usize) {
+        let l = src.lanes;
+        if l == 0 {
+            return;
+        }
+        self.lanes = l;
+        let from = k * l..(k + 1) * l;
+        self.bin.extend_from_slice(&src.bin[from.clone()]);
+        self.share.extend_from_slice(&src.share[from.clone()]);
+        self.mis.extend_from_slice(&src.mis[from]);
+    }
+
     /// Keep the rows of photons whose `dead` flag is false, in order (the batch's
     /// compaction).
     pub fn retain(&mut self, dead: impl Fn(usize) -> bool) {

@@ -289,6 +289,7 @@ fn overwrite_lane(dst: &mut PhotonBatch, d: usize, src: &mut PhotonBatch, k: usi
     dst.scatters[d] = src.scatters[k];
     dst.initial_weight[d] = src.initial_weight[k];
     dst.photon[d] = src.photon[k];
+    dst.hero.copy_row_from(d, &src.hero, k);
     std::mem::swap(&mut dst.rng[d], &mut src.rng[k]);
 }
 
@@ -309,6 +310,7 @@ fn append_lane(dst: &mut PhotonBatch, src: &PhotonBatch, k: usize) {
     dst.events[i] = src.events[k];
     dst.scatters[i] = src.scatters[k];
     dst.initial_weight[i] = src.initial_weight[k];
+    dst.hero.push_row_from(&src.hero, k);
 }
 
 #[cfg(test)]
