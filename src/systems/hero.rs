@@ -13,7 +13,7 @@
 //! factor, a reflectance) changes it by sum q h (the rest booked as heat or absorbed).
 
 use super::roulette::after_event;
-use super::transport::next_boundary;
+use super::transport::segment_to_boundary;
 use crate::geometry::sampling::sample_isotropic;
 use crate::photon::exits::BatchLedger;
 use crate::photon::hero_lanes::MAX_LANES;
@@ -148,22 +148,12 @@ fn refresh_row(batch: &mut PhotonBatch, i: usize) {
 /// lane's path density changes by its own collision density or survival probability over
 /// the hero's.
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
-    ledger[LedgerTerm::Segments] += 1.0;
+    // as for every estimator: clear media and escapes move straight to the boundary
+    let Some((dist, hit)) = segment_to_boundary(batch, i, scene, ledger) else {
+        return;
+    };
     let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
-    let (dist, hit) = next_boundary(scene, region, p, d);
     let m = &scene.media[region as usize];
-    // as for every estimator: nothing ahead at a finite distance in a clear medium leaves
-    if matches!(hit, Hit::Escape) || (m.clear && !dist.is_finite()) {
-        batch.fate[i] = Fate::AtInterface;
-        batch.hit[i] = Hit::Escape;
-        return;
-    }
-    if m.clear {
-        batch.pos[i] = p + d * dist;
-        batch.fate[i] = Fate::AtInterface;
-        batch.hit[i] = hit;
-        return;
-    }
     let l = batch.hero.lanes;
     let mut bins = [0u16; MAX_LANES];
     bins[..l].copy_from_slice(&batch.hero.bin[i * l..(i + 1) * l]);

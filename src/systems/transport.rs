@@ -62,6 +62,36 @@ pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLed
     }
 }
 
+/// Start segment `i`'s flight, booked in its `ledger`: the boundary ahead, and where the
+/// medium is clear (or nothing lies ahead) the whole move to it. Returns the boundary's
+/// distance and hit when the photon must fly through an extinguishing medium.
+#[inline]
+pub fn segment_to_boundary(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    ledger: &mut BatchLedger,
+) -> Option<(f64, Hit)> {
+    ledger[LedgerTerm::Segments] += 1.0;
+    let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
+    let (dist, hit) = next_boundary(scene, region, p, d);
+    let m = &scene.media[region as usize];
+    // nothing ahead at a finite distance: in a clear medium the photon leaves the scene
+    // (into a semi-infinite slab's depth, or parallel to a slab's faces)
+    if matches!(hit, Hit::Escape) || (m.clear && !dist.is_finite()) {
+        batch.fate[i] = Fate::AtInterface;
+        batch.hit[i] = Hit::Escape;
+        return None;
+    }
+    if m.clear {
+        batch.pos[i] = p + d * dist;
+        batch.fate[i] = Fate::AtInterface;
+        batch.hit[i] = hit;
+        return None;
+    }
+    Some((dist, hit))
+}
+
 /// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
 #[inline]
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
@@ -71,23 +101,11 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     {
-        ledger[LedgerTerm::Segments] += 1.0;
+        let Some((dist, hit)) = segment_to_boundary(batch, i, scene, ledger) else {
+            return;
+        };
         let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
-        let (dist, hit) = next_boundary(scene, region, p, d);
         let m = &scene.media[region as usize];
-        // nothing ahead at a finite distance: in a clear medium the photon leaves the scene
-        // (into a semi-infinite slab's depth, or parallel to a slab's faces)
-        if matches!(hit, Hit::Escape) || (m.clear && !dist.is_finite()) {
-            batch.fate[i] = Fate::AtInterface;
-            batch.hit[i] = Hit::Escape;
-            return;
-        }
-        if m.clear {
-            batch.pos[i] = p + d * dist;
-            batch.fate[i] = Fate::AtInterface;
-            batch.hit[i] = hit;
-            return;
-        }
         if super::spectral_flight::applies(scene, m, dist) {
             return super::spectral_flight::track(batch, i, m, dist, hit, ledger);
         }
