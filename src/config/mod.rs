@@ -6,10 +6,12 @@
 pub mod fields;
 pub mod load;
 pub mod overrides;
+pub mod refractive_index;
 pub mod seed;
 pub mod types;
 pub mod validation;
 
 pub use load::{load_config, load_config_text, LoadedConfig};
+pub use refractive_index::{CauchyIndex, RefractiveIndexConfig, SellmeierIndex};
 pub use types::*;
 pub use validation::{ExpectConfig, Tolerance, ValidationConfig};

@@ -156,8 +156,9 @@ pub enum GridPlacement {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorldConfig {
-    #[serde(default = "one")]
-    pub refractive_index: f64,
+    /// The surrounding medium's index: a number, or n(lambda) (`RefractiveIndexConfig`).
+    #[serde(default)]
+    pub refractive_index: super::RefractiveIndexConfig,
 }
 
 fn one() -> f64 {
@@ -167,7 +168,7 @@ fn one() -> f64 {
 impl Default for WorldConfig {
     fn default() -> Self {
         Self {
-            refractive_index: 1.0,
+            refractive_index: super::RefractiveIndexConfig::Constant(1.0),
         }
     }
 }
@@ -260,8 +261,8 @@ pub struct BodyConfig {
     /// `z_min_mm = -inf` or `z_max_mm = inf`; light reaching infinity escapes the scene.
     pub z_min_mm: f64,
     pub z_max_mm: f64,
-    /// Binder (host) refractive index.
-    pub refractive_index: f64,
+    /// Binder (host) refractive index: a number, or n(lambda) (`RefractiveIndexConfig`).
+    pub refractive_index: super::RefractiveIndexConfig,
     /// Binder absorption coefficient, 1/mm (to heat).
     #[serde(default = "zero_spectrum")]
     pub absorption_per_mm: SpectrumConfig,

@@ -13,7 +13,14 @@ pub use phase_model::PhaseModel;
 /// A homogeneous medium on the scene's grid.
 #[derive(Clone, Debug)]
 pub struct Medium {
+    /// The index where one number is needed (grain optics, diagnostics): with dispersion,
+    /// the mean of `index_per_bin`.
     pub refractive_index: f64,
+    /// n per bin: what interfaces refract with (docs/model.md, "Dispersion").
+    pub index_per_bin: Vec<f64>,
+    /// The index differs between bins (a packet meeting this medium may have to collapse
+    /// to one bin before it refracts).
+    pub dispersive: bool,
     /// Extinction mu_t per bin, 1/mm.
     pub mu_t_per_mm: Vec<f64>,
     /// a_k = mu_s / mu_t: scattered fraction of a collision.
@@ -43,6 +50,8 @@ impl Medium {
     pub fn clear(refractive_index: f64, bins: usize) -> Self {
         Self {
             refractive_index,
+            index_per_bin: vec![refractive_index; bins],
+            dispersive: false,
             mu_t_per_mm: vec![0.0; bins],
             mu_majorant_per_mm: 0.0,
             mu_null_per_mm: vec![0.0; bins],
@@ -96,4 +105,22 @@ impl Medium {
         m.fluorescence = fluorescence;
         m
     }
+
+    /// This medium with index `n` per bin (one per bin of its grid); dispersive where the
+    /// bins differ.
+    pub fn with_index_per_bin(mut self, n: Vec<f64>) -> Self {
+        assert_eq!(n.len(), self.mu_t_per_mm.len(), "one index per bin");
+        self.dispersive = n.iter().any(|&v| v != n[0]);
+        self.refractive_index = mean_index(&n);
+        self.index_per_bin = n;
+        self
+    }
+}
+
+/// The one number for an index per bin: the value itself without dispersion, else the mean.
+pub fn mean_index(n: &[f64]) -> f64 {
+    if n.iter().all(|&v| v == n[0]) {
+        return n[0];
+    }
+    n.iter().sum::<f64>() / n.len() as f64
 }

@@ -1,4 +1,5 @@
 //! Smooth dielectric interfaces (Fresnel, Snell) and mirror reflection.
 
+pub mod dispersion;
 pub mod fresnel;
 pub mod reflect;

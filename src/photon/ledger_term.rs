@@ -33,7 +33,7 @@ macro_rules! ledger_terms {
 }
 
 /// Number of ledger terms.
-pub const LEDGER_LEN: usize = 15;
+pub const LEDGER_LEN: usize = 16;
 
 /// What a ledger term counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,11 +62,13 @@ ledger_terms! {
     Segments => "segments", Count;
     SurfaceReflected => "surface_reflected_w", Power;
     SurfaceTransmitted => "surface_transmitted_w", Power;
+    DispersionCollapses => "dispersion_collapses", Count;
 }
 
 /// The terms that are flows, not fates: power leaving fluorescent surfaces, reflected or
 /// transmitted (docs/model.md, "Fluorescent surfaces"). They stay out of the energy balance
-/// (the power goes on and is booked again where it ends), and they come last, so that
+/// (the power goes on and is booked again where it ends), and they come after every term
+/// of a scene without them (only `DispersionCollapses` follows), so that
 /// `LedgerTerm::SurfaceReflected as usize` counts the terms before them.
 pub const SURFACE_FLOWS: [LedgerTerm; 2] =
     [LedgerTerm::SurfaceReflected, LedgerTerm::SurfaceTransmitted];

@@ -63,6 +63,10 @@ pub struct Summary {
     pub map_colour: BTreeMap<String, super::map_figures::MapColour>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
+    /// Packets collapsed to one bin before refracting at a dispersive interface, per
+    /// emitted photon (docs/model.md, "Dispersion"); absent without dispersive media.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dispersion_collapses_per_photon: Option<f64>,
     pub profile: super::profile::Profile,
     /// FNV-1a digest of the tally arrays: equal digests, bit-identical tallies.
     pub tally_digest: String,
@@ -374,6 +378,11 @@ pub fn summarise_with(
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
         interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,
+        dispersion_collapses_per_photon: scene
+            .media
+            .iter()
+            .any(|m| m.dispersive)
+            .then(|| t.ledger_value(LedgerTerm::DispersionCollapses) / n),
         profile: super::profile::Profile::new(
             &result.counters,
             t,

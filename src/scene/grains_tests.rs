@@ -29,7 +29,7 @@ fn cap_grains(c: &LoadedConfig) -> Result<GrainCoefficients, FieldError> {
     grain_coefficients(
         "body.cap.phosphor",
         b.phosphor.as_ref().unwrap(),
-        b.refractive_index,
+        scene.media[1].refractive_index,
         &scene.grid,
         &c.dir,
     )

@@ -29,6 +29,9 @@ pub fn scene_hash(scene: &Scene) -> String {
     }
     for m in &scene.media {
         h.floats(&[m.refractive_index]);
+        if m.dispersive {
+            h.floats(&m.index_per_bin);
+        }
         let g: Vec<f64> = (0..scene.grid.bins).map(|k| m.phase.mean_cos(k)).collect();
         h.floats(&g);
         h.text(match &m.phase {

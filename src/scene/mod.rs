@@ -15,6 +15,7 @@ pub mod grains;
 pub mod hash;
 pub mod load;
 pub mod names;
+pub mod refractive_index;
 pub mod source;
 pub mod spectra;
 pub mod surface;

@@ -3,6 +3,7 @@
 //! applied where a weight changes.
 
 pub mod detect;
+pub mod dispersion;
 pub mod emit;
 pub mod hero;
 pub mod interact;

@@ -3,6 +3,7 @@
 //! critical angle, into the world or into a body in optical contact; at an opaque surface, reflection (diffuse or specular) of the reflected
 //! part with the rest absorbed; at the edge of the scene, escape. Exits are recorded.
 
+use super::dispersion::interface_indices;
 use super::roulette::after_event;
 use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
@@ -39,7 +40,7 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
             true
         }
         Hit::Enter { body, normal, .. } => {
-            enter_body(batch, i, scene, body, normal);
+            enter_body(batch, i, scene, body, normal, exits);
             true
         }
         Hit::Surface { surface } => strike_surface(batch, i, scene, surface, exits),
@@ -97,12 +98,12 @@ fn leave_body(
     normal: DVec3,
     exits: &mut ExitBatch,
 ) {
-    let n1 = scene.media[body as usize + 1].refractive_index;
     let into = scene
         .contacts
         .neighbour(body, normal, batch.pos[i])
         .map_or(WORLD, |b| b + 1);
-    let n2 = scene.media[into as usize].refractive_index;
+    let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+    let (n1, n2) = interface_indices(batch, i, scene, body + 1, into, ledger);
     let d = batch.dir[i];
     let t = if into != WORLD && n1 == n2 {
         // matched indices in contact: no interface, the direction is kept exactly
@@ -122,9 +123,16 @@ fn leave_body(
 }
 
 /// At a face of `body` from the world: refract into the body or reflect off it.
-fn enter_body(batch: &mut PhotonBatch, i: usize, scene: &Scene, body: u16, normal: DVec3) {
-    let n2 = scene.media[body as usize + 1].refractive_index;
-    let n_world = scene.media[WORLD as usize].refractive_index;
+fn enter_body(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    body: u16,
+    normal: DVec3,
+    exits: &mut ExitBatch,
+) {
+    let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+    let (n_world, n2) = interface_indices(batch, i, scene, WORLD, body + 1, ledger);
     let d = batch.dir[i];
     let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
     match fresnel_choice(batch, i, cos_i, n_world, n2, normal) {

@@ -47,18 +47,22 @@ pub fn tally_digest(t: &RunTally) -> String {
     }
     h.ints(&t.sum);
     h.ints(&t.sum_sq_per_n);
-    // the surface flows (the last ledger terms) are hashed only where a fluorescent surface
-    // booked any, so a scene without one keeps the digest it had before they existed
+    // the surface flows and the dispersion collapses (the last ledger terms) are hashed
+    // only where a fluorescent surface or a dispersive interface booked any, so a scene
+    // without them keeps the digest it had before they existed
     let flows = LedgerTerm::SurfaceReflected as usize;
+    let collapses = LedgerTerm::DispersionCollapses as usize;
     h.ints(&t.ledger_sum[..flows]);
     h.ints(&t.ledger_sum_sq_per_n[..flows]);
-    if t.ledger_sum[flows..]
-        .iter()
-        .chain(&t.ledger_sum_sq_per_n[flows..])
-        .any(|x| *x != 0)
-    {
-        h.ints(&t.ledger_sum[flows..]);
-        h.ints(&t.ledger_sum_sq_per_n[flows..]);
+    for terms in [flows..collapses, collapses..collapses + 1] {
+        if t.ledger_sum[terms.clone()]
+            .iter()
+            .chain(&t.ledger_sum_sq_per_n[terms.clone()])
+            .any(|x| *x != 0)
+        {
+            h.ints(&t.ledger_sum[terms.clone()]);
+            h.ints(&t.ledger_sum_sq_per_n[terms]);
+        }
     }
     h.u64(t.figures.figures as u64);
     h.f64(t.figures.unit);
@@ -93,6 +97,9 @@ mod tests {
         assert_ne!(a, tally_digest(&t));
         let mut t = sample();
         t.ledger_sum[LedgerTerm::SurfaceTransmitted as usize] = 1;
+        assert_ne!(a, tally_digest(&t));
+        let mut t = sample();
+        t.ledger_sum_sq_per_n[LedgerTerm::DispersionCollapses as usize] = 1;
         assert_ne!(a, tally_digest(&t));
         let mut t = sample();
         t.figures.photons[63] = 1;

@@ -4,12 +4,11 @@
 
 use crate::config::{BodyConfig, Config, ShapeKind};
 use crate::geometry::Shape;
-use crate::medium::{Medium, PhaseModel};
+use crate::medium::{mean_index, Medium, PhaseModel};
 use crate::scene::entities::{self, Name, Region};
 use crate::scene::facts::{GrainFacts, MediumFacts};
-use crate::scene::field::{
-    fail, finite2, positive, positive2, refractive_index, required, FieldError,
-};
+use crate::scene::field::{fail, finite2, positive, positive2, required, FieldError};
+use crate::scene::refractive_index::index_per_bin;
 use crate::scene::spectra::per_bin;
 use crate::scene::yields::YieldInput;
 use crate::scene::{coefficients, grains, Body};
@@ -51,12 +50,25 @@ pub fn spawn(
     grid: &SpectralGrid,
     dir: &Path,
 ) -> Result<(), FieldError> {
-    let clear = Medium::clear(c.world.refractive_index, grid.bins);
+    let n_world = index_per_bin(
+        "world.refractive_index",
+        &c.world.refractive_index,
+        grid,
+        dir,
+    )?;
+    let clear = Medium::clear(n_world[0], grid.bins).with_index_per_bin(n_world);
     world.spawn((Name::new("world", "world"), Region(0), clear));
     for (i, ((name, b), y)) in c.body.iter().zip(yields).enumerate() {
         let p = format!("body.{name}");
         let shape = body_shape(&p, b)?;
-        let (medium, facts) = body_medium(&p, b, y.as_ref(), grid, dir)?;
+        let n = index_per_bin(
+            &format!("{p}.refractive_index"),
+            &b.refractive_index,
+            grid,
+            dir,
+        )?;
+        let (medium, facts) = body_medium(&p, b, mean_index(&n), y.as_ref(), grid, dir)?;
+        let medium = medium.with_index_per_bin(n);
         let body = Body {
             name: name.clone(),
             shape,
@@ -126,15 +138,16 @@ fn body_shape(p: &str, b: &BodyConfig) -> Result<Shape, FieldError> {
     })
 }
 
-/// The medium of body `p` and its facts; `y` is its fluorescence table, if any.
+/// The medium of body `p` (binder index `n`, the mean over the bins where it disperses)
+/// and its facts; `y` is its fluorescence table, if any.
 fn body_medium(
     p: &str,
     b: &BodyConfig,
+    n: f64,
     y: Option<&YieldInput>,
     grid: &SpectralGrid,
     dir: &Path,
 ) -> Result<(Medium, MediumFacts), FieldError> {
-    let n = refractive_index(&format!("{p}.refractive_index"), b.refractive_index)?;
     let mu_a_binder = per_bin(
         &format!("{p}.absorption_per_mm"),
         &b.absorption_per_mm,

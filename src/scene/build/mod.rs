@@ -18,7 +18,7 @@ pub use memory::{tally_bytes, BYTES_PER_CELL, MAX_TALLY_BYTES};
 
 use super::contact::{refuse_surfaces_on_shared_faces, Contacts};
 use super::entities::{self, Tables};
-use super::field::{fail, refractive_index, FieldError};
+use super::field::{fail, FieldError};
 use super::names;
 use super::{RunSettings, Scene};
 use crate::colour::BinnedCmf;
@@ -43,7 +43,6 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     let dir = loaded.dir.as_path();
     check_names(c, &loaded.name)?;
     let run = run_settings(&c.run)?;
-    refractive_index("world.refractive_index", c.world.refractive_index)?;
 
     // Spectra first: the grid is derived from the sources and the fluorescence.
     let source_fns = sources::spectra(c, dir)?;
