@@ -343,10 +343,14 @@ fn hemisphere(s: &Scene, r: &RunResult, name: &str) -> Vec<(f64, f64)> {
 
 #[test]
 fn the_estimators_agree_on_a_dispersive_scattering_slab() {
+    // each estimator on its own seed: with one seed, a monochromatic photon and a
+    // polychromatic packet draw their bin from the same uniform and share much of a path,
+    // and the independent errors below would overstate the spread of the difference
     let runs: Vec<(Scene, RunResult)> = ESTIMATORS
         .iter()
-        .map(|est| {
-            let s = scene(SLAB, est, BK7);
+        .zip(["run.seed=14", "run.seed=15", "run.seed=16"])
+        .map(|(est, seed)| {
+            let s = scene_with(SLAB, est, BK7, &[seed]);
             let r = run(&s, 2);
             (s, r)
         })
