@@ -36,8 +36,15 @@ const fn q(
     }
 }
 
-/// Source: ANSI C78.377-2008 (and -2017) Table 1, nominal CCT: target CCT and tolerance,
-/// target Duv (tolerance +/-0.006 for all).
+/// ANSI C78.377-2008 Table 1, nominal CCT: target CCT and tolerance, target Duv (tolerance
+/// +/-0.006 for all). Checked against the 2008 table of centres and corners in xy as two
+/// public copies give it (FireView by MultiTouch Oy, Binning.cpp; a spectrum-report web app's
+/// "C78.377-2008, Tolerance Quadrangle"; src/colour/testdata/ansi_c78377_2008.csv): every
+/// centre and corner lies at these limits to the rounding of its four decimals (the test
+/// below); the standard itself was not read. Later editions (a copy labelled 2015 agrees)
+/// keep the CCT limits but centre the Duv limits on a target that varies with CCT
+/// (0.0001 at 3045 K, 0.0005 at 3465 K, 0.0015 at 4503 K, 0.0024 at 5665 K), so their
+/// quadrangles above 2700 K differ from these by up to 0.0005 in Duv.
 pub const QUADRANGLES: [AnsiQuadrangle; 8] = [
     q(2700, 2725.0, 145.0, 0.000),
     q(3000, 3045.0, 175.0, 0.000),
@@ -68,6 +75,73 @@ pub fn ansi_bin(c: CctDuv) -> Option<u32> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The 2008 table's centres and corners, (nominal K, [centre, four corners] in xy).
+    fn table_2008() -> Vec<(u32, [[f64; 2]; 5])> {
+        include_str!("testdata/ansi_c78377_2008.csv")
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("nominal"))
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+                let p = |i: usize| [v[1 + 2 * i], v[2 + 2 * i]];
+                (v[0] as u32, [p(0), p(1), p(2), p(3), p(4)])
+            })
+            .collect()
+    }
+
+    fn cct_of_xy([x, y]: [f64; 2]) -> CctDuv {
+        let d = -2.0 * x + 12.0 * y + 3.0;
+        crate::colour::cct_duv([4.0 * x / d, 6.0 * y / d]).unwrap()
+    }
+
+    /// The most CCT and Duv move within the box of half the table's last digit around `xy`
+    /// (a smooth map over so small a box is linear: its extremes are at the corners).
+    fn rounding(xy: [f64; 2]) -> (f64, f64) {
+        let c = cct_of_xy(xy);
+        let mut worst = (0.0f64, 0.0f64);
+        for (dx, dy) in [(5e-5, 5e-5), (-5e-5, 5e-5), (5e-5, -5e-5), (-5e-5, -5e-5)] {
+            let m = cct_of_xy([xy[0] + dx, xy[1] + dy]);
+            worst.0 = worst.0.max((m.cct_k - c.cct_k).abs());
+            worst.1 = worst.1.max((m.duv - c.duv).abs());
+        }
+        worst
+    }
+
+    #[test]
+    fn quadrangles_match_the_published_2008_centres_and_corners() {
+        let table = table_2008();
+        assert_eq!(table.len(), QUADRANGLES.len());
+        for ((nominal, pts), q) in table.iter().zip(QUADRANGLES) {
+            assert_eq!(*nominal, q.nominal_k);
+            let t = (q.target_cct_k, q.cct_tolerance_k, q.target_duv);
+            // centre, then corners: upper warm, upper cool, lower cool, lower warm
+            let want = [
+                (t.0, t.2),
+                (t.0 - t.1, t.2 + DUV_TOLERANCE),
+                (t.0 + t.1, t.2 + DUV_TOLERANCE),
+                (t.0 + t.1, t.2 - DUV_TOLERANCE),
+                (t.0 - t.1, t.2 - DUV_TOLERANCE),
+            ];
+            for (p, (cct, duv)) in pts.iter().zip(want) {
+                let (c, (tol_k, tol_duv)) = (cct_of_xy(*p), rounding(*p));
+                println!(
+                    "{nominal} K {p:?}: {:.1} K {:+.5} (want {cct} K {duv:+.4})",
+                    c.cct_k, c.duv
+                );
+                assert!((c.cct_k - cct).abs() <= tol_k, "{nominal} K {p:?}: {c:?}");
+                assert!((c.duv - duv).abs() <= tol_duv, "{nominal} K {p:?}: {c:?}");
+            }
+            // a tenth of the way in from each corner is in the bin, a tenth out is not
+            let at = |p: [f64; 2], s: f64| {
+                let c = pts[0];
+                cct_of_xy([c[0] + s * (p[0] - c[0]), c[1] + s * (p[1] - c[1])])
+            };
+            for p in &pts[1..] {
+                assert!(q.contains(at(*p, 0.9)), "{nominal} K {p:?}");
+                assert!(!q.contains(at(*p, 1.1)), "{nominal} K {p:?}");
+            }
+        }
+    }
 
     #[test]
     fn bins_tile_the_range_and_centres_fall_in_their_own() {

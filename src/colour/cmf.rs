@@ -59,6 +59,22 @@ fn integrate_cmf(a: f64, b: f64) -> [f64; 3] {
     acc
 }
 
+/// Step of the integrals of [`BinnedCmf::weighted`], nm: a 12 nm FWHM line (sigma 5 nm) is
+/// then sampled 200 times per sigma, far below any colour difference that matters.
+pub const SHAPE_STEP_NM: f64 = 0.025;
+
+/// The linear interpolant of the 1 nm table at `nm` (zero outside 360-830 nm).
+fn cmf_at(nm: f64) -> [f64; 3] {
+    let table = cmf_1nm();
+    if !(TABLE_START_NM..=TABLE_END_NM).contains(&nm) {
+        return [0.0; 3];
+    }
+    let i = ((nm - TABLE_START_NM) as usize).min(TABLE_ROWS - 2);
+    let t = nm - table[i].0;
+    let (a, b) = (table[i].1, table[i + 1].1);
+    [0, 1, 2].map(|c| a[c] + t * (b[c] - a[c]))
+}
+
 impl BinnedCmf {
     /// Bin-averaged colour-matching functions for the grid with bin edges `edges_nm`
     /// (`bins + 1` values, strictly ascending, nm). Each value is the integral over the bin of
@@ -91,6 +107,36 @@ impl BinnedCmf {
             out.xbar.push(ix / w);
             out.ybar.push(iy / w);
             out.zbar.push(iz / w);
+        }
+        out
+    }
+
+    /// Colour-matching functions averaged over each bin against an in-bin weight: bin k gets
+    /// `int_k shape * cmf / int_k shape`, so a spectrum of that shape binned to power per bin
+    /// has the XYZ of its fine spectrum (bin means, [`BinnedCmf::new`], assume a flat one).
+    /// `shape` is a spectral density (any unit per nm, >= 0); a bin where it integrates to
+    /// zero keeps the plain bin mean. The integrals are trapezoid sums at steps of at most
+    /// [`SHAPE_STEP_NM`] against the linear interpolant of the 1 nm table.
+    pub fn weighted(edges_nm: &[f64], shape: impl Fn(f64) -> f64) -> BinnedCmf {
+        let mut out = BinnedCmf::new(edges_nm);
+        for (k, e) in edges_nm.windows(2).enumerate() {
+            let n = ((e[1] - e[0]) / SHAPE_STEP_NM).ceil().max(8.0) as usize;
+            let h = (e[1] - e[0]) / n as f64;
+            let (mut area, mut acc) = (0.0, [0.0; 3]);
+            for i in 0..=n {
+                let w = e[0] + i as f64 * h;
+                let s = shape(w) * if i == 0 || i == n { 0.5 } else { 1.0 };
+                let c = cmf_at(w);
+                area += s;
+                for j in 0..3 {
+                    acc[j] += s * c[j];
+                }
+            }
+            if area > 0.0 && area.is_finite() {
+                out.xbar[k] = acc[0] / area;
+                out.ybar[k] = acc[1] / area;
+                out.zbar[k] = acc[2] / area;
+            }
         }
         out
     }
@@ -284,6 +330,53 @@ mod tests {
             assert!((got.ybar[k] - avg).abs() < 1e-12, "bin {k}");
         }
         assert_eq!(got.ybar[0], 0.0);
+    }
+
+    /// A 12 nm FWHM line at 631 nm beside a 455 nm die, tabulated every 1 nm.
+    fn narrow_red_led() -> Vec<(f64, f64)> {
+        let g = |w: f64, p: f64, fwhm: f64| {
+            let s = fwhm / (8.0 * std::f64::consts::LN_2).sqrt();
+            (-0.5 * ((w - p) / s).powi(2)).exp()
+        };
+        (300..=700)
+            .map(f64::from)
+            .map(|w| (w, 0.5 * g(w, 455.0, 20.0) + 0.9 * g(w, 631.0, 12.0)))
+            .collect()
+    }
+
+    #[test]
+    fn shape_weights_give_the_fine_colour_of_that_shape() {
+        let spd = narrow_red_led();
+        let shape = |w: f64| {
+            let i = ((w - 300.0) as usize).min(spd.len() - 2);
+            let t = w - spd[i].0;
+            spd[i].1 * (1.0 - t) + spd[i + 1].1 * t
+        };
+        let coarse = uniform_edges(415.0, 655.0, 16);
+        let power = integrate_table_over_bins(&spd, &coarse);
+        let fine_edges = uniform_edges(415.0, 655.0, 4800);
+        let fine = BinnedCmf::new(&fine_edges).xyz(&integrate_table_over_bins(&spd, &fine_edges));
+        let want = fine.chromaticity().unwrap();
+        let flat = BinnedCmf::new(&coarse).xyz(&power).chromaticity().unwrap();
+        let shaped = BinnedCmf::weighted(&coarse, shape).xyz(&power);
+        // 15 nm bins: the bin means are off by 1e-3 in x; the shape weights leave the error of
+        // the two quadratures (0.025 nm steps here, 0.05 nm bins in the reference), ~1e-7
+        assert!((flat[0] - want[0]).abs() > 1e-3, "{flat:?} {want:?}");
+        assert_xy("shape-weighted", shaped.chromaticity().unwrap(), want, 1e-6);
+        assert!(
+            (shaped.y / fine.y - 1.0).abs() < 1e-6,
+            "{} {}",
+            shaped.y,
+            fine.y
+        );
+        // a flat weight is the bin mean; a weight that is zero in a bin keeps it
+        let flat_w = BinnedCmf::weighted(&coarse, |_| 2.0);
+        let mean = BinnedCmf::new(&coarse);
+        for k in 0..16 {
+            assert!((flat_w.xbar[k] - mean.xbar[k]).abs() < 1e-5 * mean.xbar[k].max(1e-3));
+        }
+        let none = BinnedCmf::weighted(&coarse, |w| if w < 500.0 { 0.0 } else { 1.0 });
+        assert_eq!(none.ybar[0], mean.ybar[0]);
     }
 
     #[test]

@@ -28,6 +28,8 @@ pub enum ExcitationCoverage {
 pub struct FluorescenceFacts {
     /// FWHM of the emission: a parametric model's, or that of a CSV matrix's summed rows, nm.
     pub emission_fwhm_nm: Option<f64>,
+    /// Midpoint of the emission's half-maximum crossings, nm (where its FWHM lies).
+    pub emission_centre_nm: Option<f64>,
     pub excitation: ExcitationCoverage,
 }
 
@@ -45,4 +47,6 @@ pub struct MediumFacts {
 pub struct SourceFacts {
     /// FWHM of the source's spectrum as given; None for a constant spectrum, nm.
     pub line_fwhm_nm: Option<f64>,
+    /// Midpoint of its half-maximum crossings, nm (where its FWHM lies).
+    pub line_centre_nm: Option<f64>,
 }

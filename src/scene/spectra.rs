@@ -27,6 +27,12 @@ pub fn per_bin(
 /// Full width at half maximum of a tabulated (piecewise-linear) spectrum, nm; the distance
 /// to the table's end where the line does not fall to half there.
 pub fn fwhm_nm(nm: &[f64], value: &[f64]) -> Option<f64> {
+    half_max_nm(nm, value).map(|(a, b)| b - a)
+}
+
+/// Where a tabulated spectrum crosses half its maximum either side of the peak, nm (the
+/// table's ends where it does not fall to half there).
+pub fn half_max_nm(nm: &[f64], value: &[f64]) -> Option<(f64, f64)> {
     let (peak_i, &peak) = value.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
     if !(peak > 0.0) {
         return None;
@@ -44,7 +50,7 @@ pub fn fwhm_nm(nm: &[f64], value: &[f64]) -> Option<f64> {
     let right = (peak_i + 1..value.len())
         .find(|&j| value[j] < half)
         .map_or(nm[nm.len() - 1], |j| cross(j - 1, j));
-    Some(right - left)
+    Some((left, right))
 }
 
 #[derive(Clone, Debug)]
@@ -149,6 +155,15 @@ impl SpectralFn {
                 let half = 4.29 * Self::sigma(g);
                 Some((g.peak_nm - half, g.peak_nm + half))
             }
+        }
+    }
+
+    /// Midpoint of the line's half-maximum crossings, nm; None for a constant (no line).
+    pub fn line_centre_nm(&self) -> Option<f64> {
+        match self {
+            SpectralFn::Constant(_) => None,
+            SpectralFn::Gaussian(g) => Some(g.peak_nm),
+            SpectralFn::Table(t) => half_max_nm(&t.nm, &t.value).map(|(a, b)| 0.5 * (a + b)),
         }
     }
 

@@ -124,17 +124,21 @@ impl YieldInput {
         match (&self.config.yield_matrix, &self.csv) {
             (YieldConfig::Parametric { parametric: p }, _) => FluorescenceFacts {
                 emission_fwhm_nm: Some(p.emission_fwhm_nm),
+                emission_centre_nm: Some(p.emission_peak_nm),
                 excitation: ExcitationCoverage::All,
             },
             (YieldConfig::Emission { .. }, _) => FluorescenceFacts {
                 emission_fwhm_nm: self.emission.as_ref().and_then(|(_, f)| f.line_fwhm_nm()),
+                emission_centre_nm: self.emission.as_ref().and_then(|(_, f)| f.line_centre_nm()),
                 excitation: ExcitationCoverage::All,
             },
             (_, text) => {
                 let text = text.as_ref().map_or("", |(_, t)| t);
                 let ex = excitation_nm(text);
+                let half = summed_emission_half_max_nm(text);
                 FluorescenceFacts {
-                    emission_fwhm_nm: summed_emission_fwhm_nm(text),
+                    emission_fwhm_nm: half.map(|(a, b)| b - a),
+                    emission_centre_nm: half.map(|(a, b)| (a + b) / 2.0),
                     excitation: match (ex.first(), ex.last()) {
                         (Some(&a), Some(&b)) => ExcitationCoverage::RangeNm(a, b),
                         _ => ExcitationCoverage::None,
@@ -241,11 +245,11 @@ fn excitation_nm(text: &str) -> Vec<f64> {
     )
 }
 
-/// FWHM of the summed rows of an excitation-emission CSV, nm.
-fn summed_emission_fwhm_nm(text: &str) -> Option<f64> {
+/// Half-maximum crossings of the summed rows of an excitation-emission CSV, nm.
+fn summed_emission_half_max_nm(text: &str) -> Option<(f64, f64)> {
     let (em, sum) = YieldMatrix::csv_summed_emission(text)?;
     let t = Tabulated::new(em, sum).ok()?;
-    super::spectra::fwhm_nm(&t.nm, &t.value)
+    super::spectra::half_max_nm(&t.nm, &t.value)
 }
 
 #[cfg(test)]
@@ -255,7 +259,8 @@ mod tests {
     #[test]
     fn csv_summary_sums_rows_and_reads_coverage() {
         let text = "# c\nex,500,510,520,530\n450,0,1,0,0\n460,0,1,0,0\n";
-        assert!((summed_emission_fwhm_nm(text).unwrap() - 10.0).abs() < 1e-12);
+        let (a, b) = summed_emission_half_max_nm(text).unwrap();
+        assert!((b - a - 10.0).abs() < 1e-12);
         assert_eq!(YieldMatrix::csv_emission_range(text), Some((500.0, 530.0)));
         let input = YieldInput {
             field: "f".into(),

@@ -3,8 +3,8 @@
 //! equal, or (`placement = "colour"`) placed where the spectra and the colour-matching
 //! functions change fastest (docs/model.md, "A grid placed for colour").
 
-use crate::colour::binning::{binning_error, BinningError};
-use crate::colour::cmf_1nm;
+use crate::colour::binning::{binning_error, weights_name, BinningError};
+use crate::colour::{cmf_1nm, BinnedCmf};
 use crate::config::{Config, GridConfig, GridPlacement};
 use crate::scene::field::{fail, FieldError};
 use crate::scene::source::Source;
@@ -108,19 +108,50 @@ fn cmf_slope(nm: f64) -> f64 {
     (0..3).map(|c| (b[c] - a[c]).abs()).sum()
 }
 
-/// The sum of `shapes`, each scaled to unit area over `x` (step `h`).
-fn normalised_sum(shapes: &[SpectralFn], x: &[f64], h: f64) -> Vec<f64> {
-    let mut s = vec![0.0; x.len()];
-    for f in shapes {
-        let v: Vec<f64> = x.iter().map(|&w| f.value_at(w)).collect();
-        let area = h * (v.iter().sum::<f64>() - 0.5 * (v[0] + v[v.len() - 1]));
-        if area > 0.0 {
-            for (a, b) in s.iter_mut().zip(&v) {
-                *a += b / area;
+/// The in-bin shape of the scene's emitted light: the sum of `shapes`, each scaled to unit
+/// area over `[lo, hi]` (trapezoid rule, `DENSITY_SAMPLES` steps; a shape with no area there
+/// is left out).
+pub fn emitted_shape(shapes: &[SpectralFn], lo: f64, hi: f64) -> impl Fn(f64) -> f64 + '_ {
+    let h = (hi - lo) / DENSITY_SAMPLES as f64;
+    let scales: Vec<f64> = shapes
+        .iter()
+        .map(|f| {
+            let v: Vec<f64> = (0..=DENSITY_SAMPLES)
+                .map(|i| f.value_at(lo + i as f64 * h))
+                .collect();
+            let area = h * (v.iter().sum::<f64>() - 0.5 * (v[0] + v[DENSITY_SAMPLES]));
+            if area > 0.0 {
+                1.0 / area
+            } else {
+                0.0
             }
-        }
+        })
+        .collect();
+    move |w| {
+        shapes
+            .iter()
+            .zip(&scales)
+            .map(|(f, k)| k * f.value_at(w))
+            .sum()
     }
-    s
+}
+
+/// The colour weights of `grid`'s bins: bin means of the colour-matching functions on a
+/// uniform grid; on a grid placed for colour, their means against the emitted in-bin shape
+/// (docs/model.md, "A grid placed for colour"). Also says whether they are shaped.
+pub fn colour_weights(
+    g: Option<&GridConfig>,
+    grid: &SpectralGrid,
+    shapes: &[SpectralFn],
+) -> (BinnedCmf, bool) {
+    let edges = grid.edges_nm();
+    match g.map_or(GridPlacement::Uniform, |g| g.placement) {
+        GridPlacement::Uniform => (BinnedCmf::new(&edges), false),
+        GridPlacement::Colour => (
+            BinnedCmf::weighted(&edges, emitted_shape(shapes, grid.lo_nm, grid.hi_nm)),
+            true,
+        ),
+    }
 }
 
 /// Edges of `bins` bins from `lo` to `hi`, of equal area under a density of bins made of a
@@ -131,7 +162,8 @@ pub fn colour_edges(lo: f64, hi: f64, bins: usize, shapes: &[SpectralFn]) -> Vec
     let n = DENSITY_SAMPLES;
     let h = (hi - lo) / n as f64;
     let x: Vec<f64> = (0..=n).map(|i| lo + i as f64 * h).collect();
-    let s = normalised_sum(shapes, &x, h);
+    let shape = emitted_shape(shapes, lo, hi);
+    let s: Vec<f64> = x.iter().map(|&w| shape(w)).collect();
     let g: Vec<f64> = (0..=n)
         .map(|i| {
             let (a, b) = (i.saturating_sub(1), (i + 1).min(n));
@@ -162,10 +194,19 @@ pub fn colour_edges(lo: f64, hi: f64, bins: usize, shapes: &[SpectralFn]) -> Vec
     edges
 }
 
+/// Width of the bins of the fine grid the binning error is measured against, nm: its own
+/// error is (0.2 / 3.75)^3 ~ 1.5e-4 of that of 3.75 nm bins (the narrow-red test's uniform).
+pub const FINE_BIN_NM: f64 = 0.2;
+/// The most bins of that fine grid (a grid spanning more than 4000 nm gets wider ones).
+const MAX_FINE_BINS: usize = 20_000;
+
 /// The colour binning error of the sources' light: xy and CCT of their summed spectrum on
-/// `grid` against the same on bins of about 1 nm spanning it.
+/// `grid` with its colour weights `cmf` (`shaped`: emitted-shape weights) against the same
+/// on bins of [`FINE_BIN_NM`] spanning it.
 pub fn source_binning(
     grid: &SpectralGrid,
+    cmf: &BinnedCmf,
+    shaped: bool,
     source_fns: &[(String, SpectralFn)],
     sources: &[Source],
 ) -> Option<BinningError> {
@@ -173,7 +214,7 @@ pub fn source_binning(
     let fine = SpectralGrid {
         lo_nm: grid.lo_nm,
         hi_nm: grid.hi_nm,
-        bins: span.ceil().max(1.0) as usize,
+        bins: ((span / FINE_BIN_NM).ceil() as usize).clamp(1, MAX_FINE_BINS),
         edges: None,
     };
     let mut power = vec![0.0; grid.bins];
@@ -188,7 +229,14 @@ pub fn source_binning(
             *p += s.power_w * q / on_grid;
         }
     }
-    binning_error(&grid.edges_nm(), &power, &fine.edges_nm(), &fine_power)
+    binning_error(
+        cmf,
+        weights_name(shaped),
+        &grid.edges_nm(),
+        &power,
+        &fine.edges_nm(),
+        &fine_power,
+    )
 }
 
 #[cfg(test)]
@@ -221,7 +269,9 @@ mod tests {
             bins: Some(64),
             placement,
         };
-        let g = grid(Some(&cfg), f.significant_range(), std::slice::from_ref(f)).unwrap();
+        let shapes = std::slice::from_ref(f);
+        let g = grid(Some(&cfg), f.significant_range(), shapes).unwrap();
+        let (cmf, shaped) = colour_weights(Some(&cfg), &g, shapes);
         let p = f.bin_power(&g);
         let total: f64 = p.iter().sum();
         let source = Source {
@@ -234,57 +284,75 @@ mod tests {
             spectrum_cdf: vec![],
             region: 0,
         };
-        source_binning(&g, &[("s".into(), f.clone())], &[source]).unwrap()
+        source_binning(&g, &cmf, shaped, &[("s".into(), f.clone())], &[source]).unwrap()
     }
+
+    fn show(label: &str, e: &BinningError) {
+        println!(
+            "{label}: dxy {:+.1e} {:+.1e} dCCT {:+.3} K; bin means dxy {:+.1e} {:+.1e} dCCT {:+.2} K",
+            e.dxy[0],
+            e.dxy[1],
+            e.dcct_k.unwrap(),
+            e.bin_mean_dxy[0],
+            e.bin_mean_dxy[1],
+            e.bin_mean_dcct_k.unwrap()
+        );
+    }
+
+    /// Narrow dies (FWHM 18-22 nm at 445-455 nm) under broad phosphors, and a 12 nm FWHM
+    /// red line at 631 nm (a KSF-like red) beside a die and a green band.
+    const LEDS: [&[(f64, f64, f64)]; 5] = [
+        &[(455.0, 20.0, 1.0), (565.0, 110.0, 0.75)],
+        &[
+            (450.0, 18.0, 1.0),
+            (545.0, 100.0, 0.45),
+            (630.0, 80.0, 0.35),
+        ],
+        &[(445.0, 22.0, 1.0), (590.0, 130.0, 0.9)],
+        &[(455.0, 20.0, 1.0), (560.0, 115.0, 0.6)],
+        &[(455.0, 20.0, 0.5), (535.0, 60.0, 0.3), (631.0, 12.0, 0.9)],
+    ];
 
     #[test]
     fn colour_grid_meets_1e_4_in_xy_and_2_k_at_64_bins() {
-        // narrow dies (FWHM 18-22 nm at 445-455 nm) under broad phosphors
-        let leds = [
-            vec![(455.0, 20.0, 1.0), (565.0, 110.0, 0.75)],
-            vec![
-                (450.0, 18.0, 1.0),
-                (545.0, 100.0, 0.45),
-                (630.0, 80.0, 0.35),
-            ],
-            vec![(445.0, 22.0, 1.0), (590.0, 130.0, 0.9)],
-            vec![(455.0, 20.0, 1.0), (560.0, 115.0, 0.6)],
-        ];
-        for b in &leds {
+        for b in LEDS {
             let f = bands(b);
             let (u, c) = (
                 error_of(&f, GridPlacement::Uniform),
                 error_of(&f, GridPlacement::Colour),
             );
-            println!(
-                "{b:?}: uniform dxy {:.1e} {:.1e} dCCT {:.2} K; colour dxy {:.1e} {:.1e} dCCT {:.2} K",
-                u.dxy[0],
-                u.dxy[1],
-                u.dcct_k.unwrap(),
-                c.dxy[0],
-                c.dxy[1],
-                c.dcct_k.unwrap()
+            show(&format!("{b:?} uniform"), &u);
+            show(&format!("{b:?} colour"), &c);
+            assert_eq!(
+                (u.cmf_weights, c.cmf_weights),
+                ("bin_mean", "emitted_shape")
             );
-            assert!(c.dxy.iter().all(|d| d.abs() < 1e-4), "{c:?}");
-            assert!(c.dcct_k.unwrap().abs() < 2.0, "{c:?}");
+            assert_eq!((u.dxy, u.dcct_k), (u.bin_mean_dxy, u.bin_mean_dcct_k));
+            // emitted-shape weights leave the two quadratures' error (0.025 nm steps against
+            // 0.2 nm bins of the reference): below 1e-6 in xy and 0.05 K
+            assert!(c.dxy.iter().all(|d| d.abs() < 1e-6), "{c:?}");
+            assert!(c.dcct_k.unwrap().abs() < 0.05, "{c:?}");
+            // the placed edges alone (bin means) still beat uniform bins in y
+            assert!(c.bin_mean_dxy[1].abs() < u.dxy[1].abs(), "{u:?} {c:?}");
         }
     }
 
     #[test]
-    fn a_narrow_red_line_is_improved_but_not_within_2_k() {
-        // 12 nm FWHM at 631 nm (a KSF-like red): placement helps, 64 bins are too few
-        let f = bands(&[(455.0, 20.0, 0.5), (535.0, 60.0, 0.3), (631.0, 12.0, 0.9)]);
-        let u = error_of(&f, GridPlacement::Uniform);
-        let c = error_of(&f, GridPlacement::Colour);
-        let (du, dc) = (u.dcct_k.unwrap(), c.dcct_k.unwrap());
-        println!(
-            "narrow red: uniform dxy {:.1e} {:.1e} dCCT {du:.2} K; colour dxy {:.1e} {:.1e} dCCT {dc:.2} K",
-            u.dxy[0], u.dxy[1], c.dxy[0], c.dxy[1]
+    fn placed_edges_alone_bring_broad_phosphor_leds_within_2_k() {
+        // with bin-mean weights, i.e. whatever the in-bin shape: the broad-phosphor LEDs meet
+        // 1e-4 and 2 K; the 12 nm red line does not (5.8 K), and is only improved on uniform
+        for b in &LEDS[..4] {
+            let c = error_of(&bands(b), GridPlacement::Colour);
+            assert!(c.bin_mean_dxy.iter().all(|d| d.abs() < 1e-4), "{c:?}");
+            assert!(c.bin_mean_dcct_k.unwrap().abs() < 2.0, "{c:?}");
+        }
+        let f = bands(LEDS[4]);
+        let (u, c) = (
+            error_of(&f, GridPlacement::Uniform),
+            error_of(&f, GridPlacement::Colour),
         );
-        assert!(
-            dc.abs() < du.abs() && c.dxy[0].abs() < u.dxy[0].abs(),
-            "{u:?} {c:?}"
-        );
+        let (du, dc) = (u.bin_mean_dcct_k.unwrap(), c.bin_mean_dcct_k.unwrap());
+        assert!(dc.abs() < du.abs() && dc.abs() > 2.0, "{u:?} {c:?}");
     }
 
     #[test]

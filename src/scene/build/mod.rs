@@ -21,7 +21,6 @@ use super::entities::{self, Tables};
 use super::field::{fail, refractive_index, FieldError};
 use super::names;
 use super::{RunSettings, Scene};
-use crate::colour::BinnedCmf;
 use crate::config::{Config, LoadedConfig, RunConfig};
 use crate::error::Error;
 use crate::tally::TallyLayout;
@@ -56,7 +55,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         .chain(yields.iter().flatten().filter_map(|y| y.emission_shape()))
         .collect();
     let grid = grid::grid(c.grid.as_ref(), range, &shapes)?;
-    let cmf = BinnedCmf::new(&grid.edges_nm());
+    let (cmf, shaped_cmf) = grid::colour_weights(c.grid.as_ref(), &grid, &shapes);
 
     let mut world = hecs::World::new();
     bodies::spawn(&mut world, c, &yields, &grid, dir)?;
@@ -73,7 +72,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     refuse_surfaces_on_shared_faces(&bodies, &surfaces, &contacts)?;
     detectors::spawn(&mut world, c, &bodies)?;
 
-    let colour_binning = grid::source_binning(&grid, &source_fns, &sources);
+    let colour_binning = grid::source_binning(&grid, &cmf, shaped_cmf, &source_fns, &sources);
     let total_power_w: f64 = sources.iter().map(|s| s.power_w).sum();
     let mut acc = 0.0;
     let source_cdf = sources

@@ -58,6 +58,7 @@ pub fn spawn(
         };
         let facts = SourceFacts {
             line_fwhm_nm: f.line_fwhm_nm(),
+            line_centre_nm: f.line_centre_nm(),
         };
         world.spawn((Name::new("source", name), Order(i), source, facts));
     }
