@@ -104,9 +104,21 @@ fn the_led_summary_has_colour_quality_and_the_binning_error_both_ways() {
         assert_eq!(total["r9_r14"].as_array().unwrap().len(), 6);
         assert!(s["colour"]["lighting"]["central"]["rf"].as_f64().is_some());
     }
-    // the die's xy on the grid against 1 nm bins: 2.2e-4 uniform, 1.5e-5 placed
-    let dy = |s: &serde_json::Value| s["colour"]["binning"]["dxy"][1].as_f64().unwrap().abs();
-    assert!(dy(&u) > 1e-4 && dy(&c) < 2e-5, "{} {}", dy(&u), dy(&c));
+    // the die's y on the grid against 0.2 nm bins: 2.3e-4 uniform, 1.1e-5 placed with
+    // emitted-shape weights (the phosphor's tail under the die shapes its weights too),
+    // 2.0e-5 with the placed edges and bin means
+    let b = |s: &serde_json::Value, k: &str| s["colour"]["binning"][k][1].as_f64().unwrap().abs();
+    assert!(b(&u, "dxy") > 1e-4 && b(&c, "dxy") < 1.5e-5, "{u} {c}");
+    assert_eq!(b(&u, "dxy"), b(&u, "bin_mean_dxy"));
+    assert!(b(&c, "bin_mean_dxy") < 3e-5 && b(&c, "bin_mean_dxy") > b(&c, "dxy"));
+    let weights = |s: &serde_json::Value| s["colour"]["binning"]["cmf_weights"].clone();
+    assert_eq!(
+        (weights(&u), weights(&c)),
+        ("bin_mean".into(), "emitted_shape".into())
+    );
+    for s in [&u, &c] {
+        assert_eq!(s["colour"]["binning"]["fine_bin_nm"].as_f64(), Some(0.2));
+    }
 }
 
 #[test]

@@ -64,6 +64,18 @@ fn narrow_lines_warn_with_coarse_bins() {
 }
 
 #[test]
+fn narrow_lines_are_judged_by_the_bins_at_the_line() {
+    // 16 bins placed for colour: the mean bin is as wide as on the uniform grid above, but
+    // the bins at the die are narrow enough for its FWHM to span two of them
+    let w = diagnostics::scene_warnings(&led(&["grid.bins=16", "grid.placement=\"colour\""]));
+    assert!(!codes(&w).contains(&"narrow_line"), "{w:?}");
+    // 8 such bins are too few even there; the warning says where and how many it spans
+    let w = diagnostics::scene_warnings(&led(&["grid.bins=8", "grid.placement=\"colour\""]));
+    assert_eq!(codes(&w), ["narrow_line"], "{w:?}");
+    assert!(w[0].message.contains(" nm, spanning "), "{w:?}");
+}
+
+#[test]
 fn bounce_limit_cut_weight_is_warned() {
     let scene = led(&["run.photons=4000", "run.max_bounces=5"]);
     let r = run(&scene, 2);
