@@ -65,14 +65,20 @@ fn narrow_lines_warn_with_coarse_bins() {
 
 #[test]
 fn narrow_lines_are_judged_by_the_bins_at_the_line() {
-    // 16 bins placed for colour: the mean bin is as wide as on the uniform grid above, but
-    // the bins at the die are narrow enough for its FWHM to span two of them
+    // 16 bins placed for colour: the mean bin is 24 nm as above, but the die's 22 nm FWHM
+    // spans 1.94 of the narrow bins at 455 nm (0.92 uniform ones), so 17 bins would do (36)
     let w = diagnostics::scene_warnings(&led(&["grid.bins=16", "grid.placement=\"colour\""]));
-    assert!(!codes(&w).contains(&"narrow_line"), "{w:?}");
-    // 8 such bins are too few even there; the warning says where and how many it spans
-    let w = diagnostics::scene_warnings(&led(&["grid.bins=8", "grid.placement=\"colour\""]));
     assert_eq!(codes(&w), ["narrow_line"], "{w:?}");
-    assert!(w[0].message.contains(" nm, spanning "), "{w:?}");
+    assert!(
+        w[0].message.contains("at 455.0 nm, spanning 1.94 bins"),
+        "{w:?}"
+    );
+    assert!(
+        w[0].safer_method.as_ref().unwrap().contains(">= 17"),
+        "{w:?}"
+    );
+    let w = diagnostics::scene_warnings(&led(&["grid.bins=24", "grid.placement=\"colour\""]));
+    assert!(w.is_empty(), "{w:?}");
 }
 
 #[test]
