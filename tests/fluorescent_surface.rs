@@ -488,3 +488,201 @@ fn the_characterise_command_writes_a_matrix_a_surface_reads_or_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.toml"));
     assert!(!out.exists());
 }
+
+/// The beam on a parametric film: unconverted R 0.1 and T 0.3, absorptance 0.5, a flat
+/// emission (power per nm) with quantum yield 0.8, a quarter of it re-emitted back up;
+/// `extra` follows the table.
+fn parametric_film(estimator: &str, extra: &str) -> String {
+    beam_on_film(20_000, estimator).replace(
+        "[surface.film.bispectral]\nmatrix = \"m.csv\"",
+        &format!(
+            "[surface.film.bispectral.parametric]\nreflectance = 0.1\ntransmittance = 0.3\n\
+             absorptance = 0.5\nemission = 1.0\nquantum_yield = 0.8\n\
+             emitted_reflected_fraction = 0.25\n{extra}"
+        ),
+    )
+}
+
+/// The parametric film's matrices by hand: a flat emission has photons per bin in
+/// proportion to the bin centre, so excitation in bin k re-emits the power
+/// 0.8 * 0.5 * lambda_k / (sum of the centres from k on) into each bin j >= k.
+fn parametric_film_by_hand() -> (Vec<f64>, Vec<f64>) {
+    let n = 4;
+    let (mut r, mut t) = (vec![0.0; n * n], vec![0.0; n * n]);
+    for k in 0..n {
+        let photons: f64 = CENTRES[k..].iter().sum();
+        r[k * n + k] = 0.1;
+        t[k * n + k] = 0.3;
+        for j in k..n {
+            let e = 0.8 * CENTRES[k] / photons * 0.5;
+            r[k * n + j] += 0.25 * e;
+            t[k * n + j] += 0.75 * e;
+        }
+    }
+    (r, t)
+}
+
+#[test]
+fn a_parametric_film_is_its_csv_and_runs_as_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let (r, t) = parametric_film_by_hand();
+    let by_hand = load(
+        dir.path(),
+        &beam_on_film(20_000, "monochromatic"),
+        &csv(&r, Some(&t)),
+        &[],
+    )
+    .unwrap();
+    let param = load(dir.path(), &parametric_film("monochromatic", ""), "", &[]).unwrap();
+    let (a, b) = (
+        by_hand.surfaces[0].bispectral.as_deref().unwrap(),
+        param.surfaces[0].bispectral.as_deref().unwrap(),
+    );
+    for (x, y) in a
+        .reflected
+        .iter()
+        .chain(&a.transmitted)
+        .zip(b.reflected.iter().chain(&b.transmitted))
+    {
+        assert!((x - y).abs() <= 1e-15, "{x} vs {y}");
+    }
+    for est in ["monochromatic", "polychromatic"] {
+        let param = load(dir.path(), &parametric_film(est, ""), "", &[]).unwrap();
+        let m = param.surfaces[0].bispectral.as_deref().unwrap();
+        // the parametric matrix written as a CSV: the same scene, the same run bit for bit
+        let written = fluoray::fluorescence::BinnedMatrix {
+            centres_nm: CENTRES.to_vec(),
+            reflected: m.reflected.clone(),
+            transmitted: Some(m.transmitted.clone()),
+        }
+        .to_csv(&[]);
+        let from_csv = load(dir.path(), &beam_on_film(20_000, est), &written, &[]).unwrap();
+        let (p, c) = (run(&param, 2), run(&from_csv, 2));
+        assert_eq!(
+            fluoray::tally::tally_digest(&p.tally),
+            fluoray::tally::tally_digest(&c.tally),
+            "{est}"
+        );
+        assert!(relative_imbalance(&p.tally).abs() < 1e-9, "{est}");
+        // and the hand-made CSV's run agrees with it (|z| < 4 on what leaves each way)
+        let h = run(
+            &load(
+                dir.path(),
+                &beam_on_film(20_000, est),
+                &csv(&r, Some(&t)),
+                &[],
+            )
+            .unwrap(),
+            2,
+        );
+        for name in ["up", "down"] {
+            let (vp, sp) = figure_power(&param, &p, name);
+            let (vh, sh) = figure_power(&param, &h, name);
+            let z = (vp - vh) / (sp * sp + sh * sh).sqrt().max(f64::MIN_POSITIVE);
+            println!("{est} {name}: parametric {vp:.5} +- {sp:.5}, by hand {vh:.5} +- {sh:.5}");
+            assert!(vp == vh || z.abs() < 4.0, "{est} {name}: z = {z}");
+        }
+    }
+}
+
+#[test]
+fn a_parametric_film_is_refused_where_it_breaks_a_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = "surface.film.bispectral.parametric";
+    let e = input_error(
+        dir.path(),
+        &parametric_film("monochromatic", "").replace("absorptance = 0.5", "absorptance = 0.7"),
+        "",
+    );
+    assert!(
+        e.contains(f) && e.contains("475.00 nm") && e.contains("more than 1"),
+        "{e}"
+    );
+    let e = input_error(
+        dir.path(),
+        &parametric_film("monochromatic", "").replace("quantum_yield = 0.8", "quantum_yield = 1.5"),
+        "",
+    );
+    assert!(
+        e.contains(&format!("{f}.quantum_yield")) && e.contains("[0, 1]"),
+        "{e}"
+    );
+    let e = input_error(
+        dir.path(),
+        &parametric_film("monochromatic", "").replace("reflectance = 0.1", "reflectance = -0.1"),
+        "",
+    );
+    assert!(
+        e.contains(&format!("{f}.reflectance")) && e.contains("[0, 1]"),
+        "{e}"
+    );
+    let opaque = parametric_film("monochromatic", "").replace("transmittance = 0.3\n", "");
+    let e = input_error(dir.path(), &opaque, "");
+    assert!(
+        e.contains(&format!("{f}.emitted_reflected_fraction")) && e.contains("opaque"),
+        "{e}"
+    );
+    let both = parametric_film("monochromatic", "").replace(
+        "[surface.film.bispectral.parametric]",
+        "[surface.film.bispectral]\nmatrix = \"m.csv\"\n[surface.film.bispectral.parametric]",
+    );
+    let e = input_error(dir.path(), &both, "");
+    assert!(
+        e.contains("surface.film.bispectral.matrix") && e.contains("exactly one"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_film_with_a_back_side_returns_each_side_its_own() {
+    // the back: grey, reflecting 0.6 and transmitting 0.1 in place, no fluorophore
+    let back =
+        "[surface.film.bispectral.back.parametric]\nreflectance = 0.6\ntransmittance = 0.1\n\
+                absorptance = 0.0\nemission = 1.0\nquantum_yield = 0.0\n";
+    let dir = tempfile::tempdir().unwrap();
+    for est in ["monochromatic", "polychromatic"] {
+        // from above the front is met; from below (the beam turned up) the back
+        let down = parametric_film(est, back);
+        let up = down
+            .replace(
+                "position_mm = [0.0, 0.0, 1.0]",
+                "position_mm = [0.0, 0.0, -1.0]",
+            )
+            .replace(
+                "direction = [0.0, 0.0, -1.0]",
+                "direction = [0.0, 0.0, 1.0]",
+            );
+        for (toml, hemisphere, expect) in [
+            (&up, "down", 0.6),
+            (&up, "up", 0.1),
+            // the front: 0.1 unconverted plus a quarter of the re-emission, all bins alike
+            (&down, "up", 0.1 + 0.25 * front_reemitted()),
+        ] {
+            let scene = load(dir.path(), toml, "", &[]).unwrap();
+            let r = run(&scene, 2);
+            let (v, se) = figure_power(&scene, &r, hemisphere);
+            let z = (v - expect) / se.max(f64::MIN_POSITIVE);
+            println!("{est} {hemisphere}: {v:.5} +- {se:.5} against {expect:.5}, z = {z:.2}");
+            assert!(
+                z.abs() < 4.0 || (v - expect).abs() < 1e-12,
+                "{est} {hemisphere}: {v} vs {expect}"
+            );
+        }
+    }
+    let mismatched = parametric_film("monochromatic", &back.replace("transmittance = 0.1\n", ""));
+    let e = input_error(dir.path(), &mismatched, "");
+    assert!(
+        e.contains("surface.film.bispectral.back") && e.contains("both"),
+        "{e}"
+    );
+}
+
+/// The front film's re-emitted power per watt incident, the 1 W spread evenly over its bins.
+fn front_reemitted() -> f64 {
+    (0..4)
+        .map(|k| {
+            let photons: f64 = CENTRES[k..].iter().sum();
+            0.25 * 0.8 * 0.5 * CENTRES[k] / photons * (4 - k) as f64
+        })
+        .sum()
+}

@@ -27,17 +27,13 @@ fn every_validation_case_passes_under_hero_and_agrees_with_both_estimators() {
         })
         .collect();
     let checks = cases.iter().map(|c| c.checks.len()).sum();
-    // In the dye plate the polychromatic packet is out of its depth (the run warns
-    // non_grey_extinction; its own comparison with mono there reaches z = 3.6, and its
-    // far-red face spectra disagree with hero's while hero agrees with mono): that one
-    // comparison is reported but not held against hero.
-    let poly_out_of_depth = |case: &str, k: &fluoray::validate::Check| {
-        case == "lsc_estimators" && k.estimator == "poly vs hero"
-    };
+    // every comparison counts, the dye plate's poly against hero included: its far-red
+    // disagreement was hero's bins of negligible weight reading as exact (docs/
+    // architecture.md, "Decision: the LSC estimator comparison")
     let failed = cases
         .iter()
-        .flat_map(|c| c.checks.iter().map(move |k| (c.case.as_str(), k)))
-        .filter(|(case, k)| !k.pass && !poly_out_of_depth(case, k))
+        .flat_map(|c| &c.checks)
+        .filter(|k| !k.pass)
         .count();
     let s = SuiteResult {
         cases,

@@ -507,11 +507,41 @@ pub struct SurfaceConfig {
 #[serde(deny_unknown_fields)]
 pub struct BispectralConfig {
     /// CSV of the reflected (`R`) and, for a film, transmitted (`T`) power fractions from
-    /// each incident bin to each outgoing bin (relative to the config's directory).
-    pub matrix: String,
+    /// each incident bin to each outgoing bin (relative to the config's directory); exactly
+    /// one of `matrix` and `parametric` is given.
+    #[serde(default)]
+    pub matrix: Option<String>,
+    /// The matrices from spectra (docs/model.md, "Parametric fluorescent surfaces").
+    #[serde(default)]
+    pub parametric: Option<ParametricBispectral>,
     /// Accept power sent to shorter wavelengths (refused by default).
     #[serde(default)]
     pub allow_anti_stokes: bool,
+    /// The back side (light arriving travelling +z) of a surface whose sides differ, in the
+    /// same form; without it both sides are the front's.
+    #[serde(default)]
+    pub back: Option<Box<BispectralConfig>>,
+}
+
+/// A fluorescent surface by its spectra: the unconverted light reflected (and, for a film,
+/// transmitted) in its own wavelength, and a fluorophore absorbing `absorptance` of the
+/// incident power and re-emitting `quantum_yield` photons per photon with one `emission`
+/// spectrum; the rest of each wavelength is absorbed.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParametricBispectral {
+    pub reflectance: SpectrumConfig,
+    /// Given: a film; absent: an opaque surface.
+    #[serde(default)]
+    pub transmittance: Option<SpectrumConfig>,
+    pub absorptance: SpectrumConfig,
+    /// Emission spectrum, power per nm (any scale).
+    pub emission: SpectrumConfig,
+    pub quantum_yield: f64,
+    /// A film's share of the re-emitted power leaving on the side the light came from
+    /// (default 0.5: a thin film emits alike both ways); an opaque surface reflects it all.
+    #[serde(default)]
+    pub emitted_reflected_fraction: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]

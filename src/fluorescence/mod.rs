@@ -8,6 +8,7 @@ pub mod yield_matrix;
 pub use yield_matrix::YieldMatrix;
 pub mod bispectral;
 pub mod bispectral_csv;
+pub mod bispectral_parametric;
 
 pub use bispectral::{Bispectral, Leaving};
 pub use bispectral_csv::BinnedMatrix;

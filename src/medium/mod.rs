@@ -25,6 +25,9 @@ pub struct Medium {
     /// b_k E_k: power re-emitted per unit power collided in bin k (E_k the yield matrix's
     /// energy row sum; zero without fluorescence).
     pub reemitted_albedo: Vec<f64>,
+    /// b_k QY_k: photons re-emitted per photon collided in bin k (the loss split parts the
+    /// absorbed power into quantum-yield loss and Stokes heat with it).
+    pub quantum_yield_albedo: Vec<f64>,
     /// The largest mu_t over the bins, 1/mm: the majorant of spectral tracking.
     pub mu_majorant_per_mm: f64,
     /// mu_maj - mu_t per bin, 1/mm (>= 0): the null-collision coefficient.
@@ -50,6 +53,7 @@ impl Medium {
             phosphor_albedo: vec![0.0; bins],
             binder_albedo: vec![0.0; bins],
             reemitted_albedo: vec![0.0; bins],
+            quantum_yield_albedo: vec![0.0; bins],
             grey: true,
             clear: true,
             phase: PhaseModel::isotropic(),
@@ -90,6 +94,7 @@ impl Medium {
         if let Some(f) = &fluorescence {
             for k in 0..bins {
                 m.reemitted_albedo[k] = m.phosphor_albedo[k] * f.energy_total[k];
+                m.quantum_yield_albedo[k] = m.phosphor_albedo[k] * f.quantum_yield[k];
             }
         }
         m.phase = phase;

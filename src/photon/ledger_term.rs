@@ -33,7 +33,7 @@ macro_rules! ledger_terms {
 }
 
 /// Number of ledger terms.
-pub const LEDGER_LEN: usize = 15;
+pub const LEDGER_LEN: usize = 20;
 
 /// What a ledger term counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +62,11 @@ ledger_terms! {
     Segments => "segments", Count;
     SurfaceReflected => "surface_reflected_w", Power;
     SurfaceTransmitted => "surface_transmitted_w", Power;
+    HeatHost => "heat_host_w", Power;
+    HeatQuantumYield => "heat_quantum_yield_w", Power;
+    HeatStokes => "heat_stokes_w", Power;
+    ReflectedBeforeEntering => "reflected_before_entering_w", Power;
+    EscapedUntouched => "escaped_untouched_w", Power;
 }
 
 /// The terms that are flows, not fates: power leaving fluorescent surfaces, reflected or
@@ -70,6 +75,20 @@ ledger_terms! {
 /// `LedgerTerm::SurfaceReflected as usize` counts the terms before them.
 pub const SURFACE_FLOWS: [LedgerTerm; 2] =
     [LedgerTerm::SurfaceReflected, LedgerTerm::SurfaceTransmitted];
+
+/// The terms of the loss split (docs/model.md, "The LSC loss split"), booked only where a
+/// box_faces detector reads them (`RunSettings::loss_split`): heat_w in three parts (host
+/// absorption; fluorophore absorption not re-emitted, the quantum-yield loss; the Stokes
+/// shift of what is re-emitted), and two flows: power reflected off a body before the packet
+/// met anything, and power leaving the scene having met nothing. Like the surface flows they
+/// stay out of the energy balance and come after its terms.
+pub const LOSS_SPLIT: [LedgerTerm; 5] = [
+    LedgerTerm::HeatHost,
+    LedgerTerm::HeatQuantumYield,
+    LedgerTerm::HeatStokes,
+    LedgerTerm::ReflectedBeforeEntering,
+    LedgerTerm::EscapedUntouched,
+];
 
 /// Names of the ledger's terms, in storage order.
 pub const LEDGER_TERMS: [&str; LEDGER_LEN] = {

@@ -39,7 +39,8 @@ pub struct PhotonFates {
     /// plate, or back out of the top after reflections inside.
     pub unconverted: WithError,
     /// The rest: reflected at the top before entering, absorbed by the host, lost to a
-    /// quantum yield below one, or missing the plate (1 minus the faces' sum).
+    /// quantum yield below one, or missing the plate (1 minus the faces' sum); `losses`
+    /// gives these parts apart, in power.
     pub reflected_or_absorbed: WithError,
 }
 
@@ -58,6 +59,8 @@ pub struct LscFigures {
     pub concentration_ratio: WithError,
     pub faces: BTreeMap<String, FaceFigures>,
     pub fates: PhotonFates,
+    /// Where the incident power went, every loss apart (report/lsc_losses.rs).
+    pub losses: super::lsc_losses::LossSplit,
     /// Power turned into heat in the scene (host and dye absorption not re-emitted, Stokes
     /// shift, quantum yield), per emitted power.
     pub heat_fraction: WithError,
@@ -81,7 +84,7 @@ pub fn source_photons_per_s(scene: &Scene) -> f64 {
 }
 
 /// The figure `name` of `t`: its value and jackknife error (zero where it holds nothing).
-fn figure(scene: &Scene, t: &RunTally, name: &str) -> WithError {
+pub(super) fn figure(scene: &Scene, t: &RunTally, name: &str) -> WithError {
     let f = scene.figures.index(name).expect("box_faces figures exist");
     let (value, std_error) = t.figures.derived(f, |v| Some(v[0])).unwrap_or((0.0, 0.0));
     WithError { value, std_error }
@@ -153,6 +156,7 @@ fn one(scene: &Scene, t: &RunTally, d: &DetectorSlot) -> Option<LscFigures> {
                 std_error: all.std_error,
             },
         },
+        losses: super::lsc_losses::loss_split(scene, t, &d.name),
         heat_fraction: WithError {
             value: heat.value / emitted,
             std_error: heat.std_error / emitted,
@@ -185,5 +189,6 @@ pub fn describe(name: &str, l: &LscFigures) -> Vec<String> {
         .map(|f| format!("{f} {}", pct(l.faces[*f].photon_fraction)))
         .collect();
     out.push(format!("  per face: {}", faces.join(", ")));
+    out.extend(l.losses.describe());
     out
 }

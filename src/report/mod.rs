@@ -9,6 +9,7 @@ pub mod from_tally;
 pub mod ies;
 pub mod lighting;
 pub mod lsc;
+pub mod lsc_losses;
 pub mod map_figures;
 pub mod map_image;
 pub mod polar_plot;

@@ -173,6 +173,7 @@ mod tests {
             reflection: ReflectionKind::Specular,
             priority: 0,
             bispectral: None,
+            bispectral_back: None,
         };
         let e = refuse_surfaces_on_shared_faces(&bodies, &[surface(0.0, 0.5)], &c).unwrap_err();
         assert_eq!(e.field, "surface.mirror");

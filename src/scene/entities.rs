@@ -259,6 +259,7 @@ mod tests {
             reflection: ReflectionKind::Specular,
             priority: 0,
             bispectral: None,
+            bispectral_back: None,
         };
         w.spawn((Name::new("surface", "s"), surface));
         // inside the slab; on the cylinder's bottom face is not inside

@@ -53,7 +53,7 @@ pub fn scene_hash(scene: &Scene) -> String {
             s.name, s.planar, s.reflection, s.priority
         ));
         h.floats(&s.reflectance);
-        if let Some(b) = &s.bispectral {
+        for b in s.bispectral.iter().chain(&s.bispectral_back) {
             h.floats(&b.reflected);
             h.floats(&b.transmitted);
         }

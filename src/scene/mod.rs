@@ -48,6 +48,9 @@ pub struct RunSettings {
     pub flight: Flight,
     /// Wavelengths per hero packet (4 or 8; used by the hero estimator only).
     pub hero_lanes: usize,
+    /// Book the loss split's ledger terms (`photon::ledger_term::LOSS_SPLIT`): set where a
+    /// box_faces detector reports it.
+    pub loss_split: bool,
 }
 
 /// A z-aligned body filled with one medium; its region is its index + 1.

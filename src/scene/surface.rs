@@ -14,4 +14,6 @@ pub struct OpaqueSurface {
     pub priority: i32,
     /// A fluorescent surface's matrices (then `reflectance` holds its reflected totals).
     pub bispectral: Option<std::sync::Arc<Bispectral>>,
+    /// Its back side's (met travelling +z), where the sides differ; else the front's serve.
+    pub bispectral_back: Option<std::sync::Arc<Bispectral>>,
 }

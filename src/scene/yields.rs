@@ -205,7 +205,11 @@ impl YieldInput {
 
 /// Refuse an emission spectrum of which the grid holds less than half the power: the
 /// matrix is renormalised on the grid, so the rest would silently reappear inside it.
-fn emission_on_grid(field: &str, e: &SpectralFn, grid: &SpectralGrid) -> Result<(), FieldError> {
+pub(crate) fn emission_on_grid(
+    field: &str,
+    e: &SpectralFn,
+    grid: &SpectralGrid,
+) -> Result<(), FieldError> {
     let on_grid: f64 = e.bin_power(grid).iter().sum();
     let whole = match e.significant_range() {
         Some((a, b)) => {

@@ -256,7 +256,16 @@ pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut Ba
             *x = absorbed(m_) / absorbed(0);
         }
         reweight(batch, i, &f[..l], ledger);
-        ledger[LedgerTerm::Heat] += batch.weight[i];
+        let w = batch.weight[i];
+        ledger[LedgerTerm::Heat] += w;
+        if scene.run.loss_split {
+            // parted as the hero's bin parts its absorption: host, or a non-re-emitting
+            // fluorophore
+            let k = bins[0] as usize;
+            let host = m.binder_albedo[k] / absorbed(0).max(f64::MIN_POSITIVE);
+            let host = host.min(1.0);
+            super::interact::book_heat_split(ledger, w * host, w * (1.0 - host), 0.0);
+        }
         batch.weight[i] = 0.0;
         batch.fate[i] = Fate::Dead;
         return;
@@ -299,6 +308,17 @@ fn reemit(
     let nb = batch.bins;
     for &k in bins {
         batch.spectrum[i * nb + k as usize] = 0.0;
+    }
+    if scene.run.loss_split {
+        // the lanes' shares q (summing to 1) keep sum q QY photons and sum q h power
+        let q = &batch.hero.rows_mut(i).1[..l];
+        let (mut kept_qy, mut kept) = (0.0, 0.0);
+        for m_ in 0..l {
+            kept_qy += q[m_] * fl.quantum_yield[bins[m_] as usize];
+            kept += q[m_] * h[m_];
+        }
+        let w = batch.weight[i];
+        super::interact::book_heat_split(ledger, 0.0, w * (1.0 - kept_qy), w * (kept_qy - kept));
     }
     batch.hero.rows_mut(i).0.copy_from_slice(&new_bins[..l]);
     batch.bin[i] = new_bins[0];

@@ -61,7 +61,7 @@ pub fn collide(
     let outcome = if mono {
         analog_outcome(batch, i, scene, m, ledger)
     } else {
-        split_outcome(batch, i, m, ledger, scratch)
+        split_outcome(batch, i, m, scene.run.loss_split, ledger, scratch)
     };
     batch.dir[i] = match outcome {
         Outcome::Absorbed => {
@@ -102,7 +102,13 @@ fn analog_outcome(
             Outcome::Fluoresced
         }
         _ => {
-            ledger[LedgerTerm::Heat] += batch.weight[i];
+            let w = batch.weight[i];
+            ledger[LedgerTerm::Heat] += w;
+            if scene.run.loss_split {
+                // the fluorophore's share (where it does not re-emit), or the host's
+                let (host, fluorophore) = if u >= a + b { (w, 0.0) } else { (0.0, w) };
+                book_heat_split(ledger, host, fluorophore, 0.0);
+            }
             Outcome::Absorbed
         }
     }
@@ -123,6 +129,10 @@ fn fluoresce_in_bin(
     let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
     let w = batch.weight[i];
     ledger[LedgerTerm::Heat] += w * (1.0 - factor);
+    if scene.run.loss_split {
+        let qy = fl.quantum_yield[k];
+        book_heat_split(ledger, 0.0, w * (1.0 - qy), w * (qy - factor));
+    }
     batch.weight[i] = w * factor;
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     row[k] = 0.0;
@@ -137,6 +147,7 @@ fn split_outcome(
     batch: &mut PhotonBatch,
     i: usize,
     m: &Medium,
+    loss_split: bool,
     ledger: &mut BatchLedger,
     scratch: &mut [f64],
 ) -> Outcome {
@@ -149,6 +160,12 @@ fn split_outcome(
         .map_or(0.0, |_| dot(row, &m.reemitted_albedo));
     let w = batch.weight[i];
     ledger[LedgerTerm::Heat] += w * (a_pow - f_pow + c_pow);
+    if loss_split {
+        // photons re-emitted per photon collided: below a_pow by the quantum yield, above
+        // f_pow by the Stokes shift
+        let q_pow = dot(row, &m.quantum_yield_albedo);
+        book_heat_split(ledger, w * c_pow, w * (a_pow - q_pow), w * (q_pow - f_pow));
+    }
     let kept = s_pow + f_pow;
     if !(kept > 0.0) {
         return Outcome::Absorbed;
@@ -165,6 +182,19 @@ fn split_outcome(
         reemit_spectrum(row, m, fl, f_pow, scratch);
         Outcome::Fluoresced
     }
+}
+
+/// The loss split's parts of heat just booked (`LOSS_SPLIT`): absorbed by the host, absorbed
+/// by the fluorophore and not re-emitted (quantum yield), lost to the Stokes shift, W.
+pub(super) fn book_heat_split(
+    ledger: &mut BatchLedger,
+    host: f64,
+    quantum_yield: f64,
+    stokes: f64,
+) {
+    ledger[LedgerTerm::HeatHost] += host;
+    ledger[LedgerTerm::HeatQuantumYield] += quantum_yield;
+    ledger[LedgerTerm::HeatStokes] += stokes;
 }
 
 /// The re-emitted spectrum of a row: sum_k s_k b_k E_k., normalised by its power `f_pow`.

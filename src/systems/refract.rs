@@ -39,7 +39,7 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
             true
         }
         Hit::Enter { body, normal, .. } => {
-            enter_body(batch, i, scene, body, normal);
+            enter_body(batch, i, scene, body, normal, exits);
             true
         }
         Hit::Surface { surface } => strike_surface(batch, i, scene, surface, exits),
@@ -61,6 +61,10 @@ fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatc
     let ledger = &mut exits.ledgers[batch.photon[i] as usize];
     ledger[LedgerTerm::Escaped] += w;
     ledger[LedgerTerm::EscapedPhotons] += super::photon_rate(w, batch.row(i), &scene.lambda_nm);
+    if scene.run.loss_split && batch.events[i] == 0 {
+        // from the source straight out of the scene: it missed everything
+        ledger[LedgerTerm::EscapedUntouched] += w;
+    }
     record_exit(batch, i, ExitKind::Escape, batch.dir[i], exits);
     batch.fate[i] = Fate::Dead;
 }
@@ -122,13 +126,27 @@ fn leave_body(
 }
 
 /// At a face of `body` from the world: refract into the body or reflect off it.
-fn enter_body(batch: &mut PhotonBatch, i: usize, scene: &Scene, body: u16, normal: DVec3) {
+fn enter_body(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    body: u16,
+    normal: DVec3,
+    exits: &mut ExitBatch,
+) {
     let n2 = scene.media[body as usize + 1].refractive_index;
     let n_world = scene.media[WORLD as usize].refractive_index;
     let d = batch.dir[i];
     let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
     match fresnel_choice(batch, i, cos_i, n_world, n2, normal) {
-        None => batch.dir[i] = reflect(d, normal),
+        None => {
+            if scene.run.loss_split && batch.events[i] == 0 {
+                // the first thing the packet met turned it away: reflected before entering
+                let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+                ledger[LedgerTerm::ReflectedBeforeEntering] += batch.weight[i];
+            }
+            batch.dir[i] = reflect(d, normal)
+        }
         Some(t) => {
             batch.dir[i] = t;
             batch.region[i] = body + 1;

@@ -22,7 +22,12 @@ pub fn strike(
     exits: &mut ExitBatch,
 ) -> bool {
     let s = &scene.surfaces[surface as usize];
-    let m = s.bispectral.as_deref().expect("a fluorescent surface");
+    let front = s.bispectral.as_deref().expect("a fluorescent surface");
+    // the surface faces +z: a packet travelling +z meets its back
+    let m = match &s.bispectral_back {
+        Some(back) if batch.dir[i].z > 0.0 => back,
+        _ => front,
+    };
     let kind = s.reflection;
     let w = batch.weight[i];
     let outcome = if scene.run.estimator == Estimator::Monochromatic {

@@ -47,8 +47,9 @@ pub fn tally_digest(t: &RunTally) -> String {
     }
     h.ints(&t.sum);
     h.ints(&t.sum_sq_per_n);
-    // the surface flows (the last ledger terms) are hashed only where a fluorescent surface
-    // booked any, so a scene without one keeps the digest it had before they existed
+    // the last ledger terms (the surface flows and the loss split) are hashed only where a
+    // run booked any (a fluorescent surface, a box_faces detector), so a scene with neither
+    // keeps the digest it had before they existed
     let flows = LedgerTerm::SurfaceReflected as usize;
     h.ints(&t.ledger_sum[..flows]);
     h.ints(&t.ledger_sum_sq_per_n[..flows]);

@@ -13,8 +13,9 @@ use std::path::Path;
 pub const MAGIC: &[u8; 8] = b"FLUORAYT";
 /// Version 2 added the run identity (bounce limit, roulette, block size, config hash) and the
 /// trace parts (threads and wall time of every process); version 3 the two ledger terms of
-/// fluorescent surfaces (15 in all). Older files are refused.
-pub const FORMAT_VERSION: u32 = 3;
+/// fluorescent surfaces (15 in all); version 4 the five terms of the loss split (20 in all).
+/// Older files are refused.
+pub const FORMAT_VERSION: u32 = 4;
 const PREFIX: usize = 8 + 4 + 8;
 const SUFFIX: usize = 8;
 /// The largest tally file: the largest payload the decoder accepts, with prefix and checksum.
@@ -176,10 +177,10 @@ impl TallyFile {
             return Err("format version 0 is not a valid version".into());
         }
         if version < FORMAT_VERSION {
-            let lacks = if version == 1 {
-                "the run identity (bounce limit, roulette, config hash) that resume and merge check"
-            } else {
-                "the ledger terms of fluorescent surfaces"
+            let lacks = match version {
+                1 => "the run identity (bounce limit, roulette, config hash) that resume and merge check",
+                2 => "the ledger terms of fluorescent surfaces",
+                _ => "the ledger terms of the loss split",
             };
             return Err(format!(
                 "format version {version} was written by an older fluoray and lacks {lacks}; \

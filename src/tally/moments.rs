@@ -170,16 +170,28 @@ impl RunTally {
             .expect("a batch is added once");
     }
 
-    fn estimate(&self, sum: f64, sum_sq_per_n: f64) -> Estimate {
+    /// The total and its error from the sums; `unit_sq` is the fixed-point unit of the
+    /// squares. Each block's square is rounded to that unit, so the variance is known only to
+    /// about N `unit_sq`: a nonzero total's error is at least sqrt(N `unit_sq`) (about
+    /// 3e-14 of the source power). Without that floor a bin reached only by packets of
+    /// negligible weight (a hero lane's share of 1e-17, whose squares all round to zero)
+    /// would read as exact, error zero.
+    fn estimate(&self, sum: f64, sum_sq_per_n: f64, unit_sq: f64) -> Estimate {
         let n = self.photons as f64;
-        let var = if self.blocks > 1 && n > 0.0 {
-            (n / (self.blocks - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0)
+        let std_error = if self.blocks > 1 && n > 0.0 {
+            let var = (n / (self.blocks - 1) as f64 * (sum_sq_per_n - sum * sum / n)).max(0.0);
+            let floor = if sum != 0.0 {
+                (n * unit_sq).sqrt()
+            } else {
+                0.0
+            };
+            var.sqrt().max(floor)
         } else {
             f64::NAN
         };
         Estimate {
             value: sum,
-            std_error: var.sqrt(),
+            std_error,
         }
     }
 
@@ -189,6 +201,7 @@ impl RunTally {
         self.estimate(
             from_fixed(self.ledger_sum[i], u),
             from_fixed(self.ledger_sum_sq_per_n[i], u2),
+            u2,
         )
     }
 
@@ -204,6 +217,7 @@ impl RunTally {
         self.estimate(
             from_fixed(self.sum[i], self.scale.power_w),
             from_fixed(self.sum_sq_per_n[i], self.scale.power_sq),
+            self.scale.power_sq,
         )
     }
 
@@ -341,6 +355,39 @@ mod scaled_tests {
             run.record_batch(bid);
         }
         run
+    }
+
+    #[test]
+    fn a_total_of_negligible_weights_is_not_exact() {
+        // 1e-20 of the source power per block: every square rounds to zero in fixed point
+        let (blocks, per_block) = (64u64, 256u64);
+        let scale = FixedScale::for_run(1.0, blocks * per_block, 1.0);
+        let mut run = RunTally::new(1, 1, 0, scale);
+        let mut b = BatchTally::new(1, 1, 0);
+        for bid in 0..blocks {
+            b.reset();
+            b.block_id = bid;
+            b.photons = per_block;
+            b.add(0, &[if bid % 2 == 0 { 1e-20 } else { 0.0 }]);
+            run.add_block(&b);
+            run.record_batch(bid);
+        }
+        assert_eq!(run.sum_sq_per_n[0], 0, "the squares are below the unit");
+        let e = run.cell(0);
+        assert!(e.value > 0.0);
+        // the error is the squares' resolution, far above the value: not an exact figure
+        let floor = ((blocks * per_block) as f64 * scale.power_sq).sqrt();
+        assert_eq!(e.std_error, floor);
+        assert!(e.std_error > 1e3 * e.value, "{e:?}");
+        // an empty cell stays exactly zero
+        let mut empty = RunTally::new(1, 1, 0, scale);
+        for bid in 0..2 {
+            b.reset();
+            b.block_id = bid;
+            b.photons = per_block;
+            empty.add_block(&b);
+        }
+        assert_eq!(empty.cell(0).std_error, 0.0);
     }
 
     #[test]

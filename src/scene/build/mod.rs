@@ -42,7 +42,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     let c = &loaded.config;
     let dir = loaded.dir.as_path();
     check_names(c, &loaded.name)?;
-    let run = run_settings(&c.run)?;
+    let mut run = run_settings(&c.run)?;
     refractive_index("world.refractive_index", c.world.refractive_index)?;
 
     // Spectra first: the grid is derived from the sources and the fluorescence.
@@ -85,6 +85,11 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         .collect();
     let layout = TallyLayout::new(grid.bins, entities::detector_specs(&world));
     memory::check(&layout)?;
+    // the loss split is booked where an LSC report reads it
+    run.loss_split = layout
+        .detectors
+        .iter()
+        .any(|d| matches!(d.spec, crate::tally::DetectorSpec::BoxFaces { .. }));
     let mut figures = detectors::figures(&layout);
     let colour = c
         .colour
@@ -176,5 +181,6 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
         batch_size: r.batch_size,
         flight: r.flight,
         hero_lanes: r.hero_lanes as usize,
+        loss_split: false,
     })
 }

@@ -21,11 +21,13 @@ pub fn spawn(
     for (name, s) in &c.surface {
         let p = format!("surface.{name}");
         let planar = planar(&p, s)?;
-        let (reflectance, bispectral) = match (&s.reflectance, &s.bispectral) {
-            (Some(r), None) => (reflectance(&p, r, grid, dir)?, None),
+        let (reflectance, bispectral, bispectral_back) = match (&s.reflectance, &s.bispectral) {
+            (Some(r), None) => (reflectance(&p, r, grid, dir)?, None, None),
             (None, Some(b)) => {
-                let m = super::bispectral::matrix(&format!("{p}.bispectral"), b, grid, dir)?;
-                (m.reflected_totals(), Some(std::sync::Arc::new(m)))
+                let (m, back) =
+                    super::bispectral::matrices(&format!("{p}.bispectral"), b, grid, dir)?;
+                let arc = std::sync::Arc::new;
+                (m.reflected_totals(), Some(arc(m)), back.map(arc))
             }
             (Some(_), Some(_)) => {
                 return fail(
@@ -47,6 +49,7 @@ pub fn spawn(
             reflection: s.reflection,
             priority: s.priority,
             bispectral,
+            bispectral_back,
         };
         world.spawn((Name::new("surface", name), surface));
     }
