@@ -609,7 +609,7 @@ fn a_parametric_film_is_refused_where_it_breaks_a_rule() {
     );
     let e = input_error(
         dir.path(),
-        &parametric_film("monochromatic", "").replace("reflectance = 0.1", "reflectance = -0.1"),
+        &parametric_film("monochromatic", "").replace("reflectance = 0.1", "reflectance = 1.5"),
         "",
     );
     assert!(
