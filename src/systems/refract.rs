@@ -62,6 +62,10 @@ fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatc
     let ledger = &mut exits.ledgers[batch.photon[i] as usize];
     ledger[LedgerTerm::Escaped] += w;
     ledger[LedgerTerm::EscapedPhotons] += super::photon_rate(w, batch.row(i), &scene.lambda_nm);
+    if scene.run.loss_split && batch.events[i] == 0 {
+        // from the source straight out of the scene: it missed everything
+        ledger[LedgerTerm::EscapedUntouched] += w;
+    }
     record_exit(batch, i, ExitKind::Escape, batch.dir[i], exits);
     batch.fate[i] = Fate::Dead;
 }
@@ -136,7 +140,14 @@ fn enter_body(
     let d = batch.dir[i];
     let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
     match fresnel_choice(batch, i, cos_i, n_world, n2, normal) {
-        None => batch.dir[i] = reflect(d, normal),
+        None => {
+            if scene.run.loss_split && batch.events[i] == 0 {
+                // the first thing the packet met turned it away: reflected before entering
+                let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+                ledger[LedgerTerm::ReflectedBeforeEntering] += batch.weight[i];
+            }
+            batch.dir[i] = reflect(d, normal)
+        }
         Some(t) => {
             batch.dir[i] = t;
             batch.region[i] = body + 1;

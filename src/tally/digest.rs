@@ -5,6 +5,7 @@
 //! engine's batches, which differ between batch sizes that give the same tally; the photon
 //! and block counts that the figures depend on are in.
 
+use super::moments::LEDGER_LEN;
 use super::{LedgerTerm, RunTally};
 use crate::io::fnv::Fnv1a;
 
@@ -47,14 +48,15 @@ pub fn tally_digest(t: &RunTally) -> String {
     }
     h.ints(&t.sum);
     h.ints(&t.sum_sq_per_n);
-    // the surface flows and the dispersion collapses (the last ledger terms) are hashed
-    // only where a fluorescent surface or a dispersive interface booked any, so a scene
-    // without them keeps the digest it had before they existed
+    // the last ledger terms (the surface flows, the dispersion collapses, the loss split) are
+    // hashed only where a run booked any (a fluorescent surface, a dispersive interface, a
+    // box_faces detector), so a scene with none keeps the digest it had before they existed
     let flows = LedgerTerm::SurfaceReflected as usize;
     let collapses = LedgerTerm::DispersionCollapses as usize;
     h.ints(&t.ledger_sum[..flows]);
     h.ints(&t.ledger_sum_sq_per_n[..flows]);
-    for terms in [flows..collapses, collapses..collapses + 1] {
+    let split = LedgerTerm::HeatHost as usize;
+    for terms in [flows..collapses, collapses..split, split..LEDGER_LEN] {
         if t.ledger_sum[terms.clone()]
             .iter()
             .chain(&t.ledger_sum_sq_per_n[terms.clone()])

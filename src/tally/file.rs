@@ -13,8 +13,8 @@ use std::path::Path;
 pub const MAGIC: &[u8; 8] = b"FLUORAYT";
 /// Version 2 added the run identity (bounce limit, roulette, block size, config hash) and the
 /// trace parts (threads and wall time of every process); version 3 the two ledger terms of
-/// fluorescent surfaces (15 in all); version 4 the count of dispersion collapses (16). Older
-/// files are refused.
+/// fluorescent surfaces (15 in all); version 4 the count of dispersion collapses and the five
+/// terms of the loss split (21). Older files are refused.
 pub const FORMAT_VERSION: u32 = 4;
 const PREFIX: usize = 8 + 4 + 8;
 const SUFFIX: usize = 8;
@@ -180,7 +180,7 @@ impl TallyFile {
             let lacks = match version {
                 1 => "the run identity (bounce limit, roulette, config hash) that resume and merge check",
                 2 => "the ledger terms of fluorescent surfaces",
-                _ => "the ledger term counting dispersion collapses",
+                _ => "the ledger terms of dispersion collapses and of the loss split",
             };
             return Err(format!(
                 "format version {version} was written by an older fluoray and lacks {lacks}; \

@@ -41,7 +41,7 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
     let c = &loaded.config;
     let dir = loaded.dir.as_path();
     check_names(c, &loaded.name)?;
-    let run = run_settings(&c.run)?;
+    let mut run = run_settings(&c.run)?;
 
     // Spectra first: the grid is derived from the sources and the fluorescence.
     let source_fns = sources::spectra(c, dir)?;
@@ -83,6 +83,11 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         .collect();
     let layout = TallyLayout::new(grid.bins, entities::detector_specs(&world));
     memory::check(&layout)?;
+    // the loss split is booked where an LSC report reads it
+    run.loss_split = layout
+        .detectors
+        .iter()
+        .any(|d| matches!(d.spec, crate::tally::DetectorSpec::BoxFaces { .. }));
     let mut figures = detectors::figures(&layout);
     let colour = c
         .colour
@@ -174,5 +179,6 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
         batch_size: r.batch_size,
         flight: r.flight,
         hero_lanes: r.hero_lanes as usize,
+        loss_split: false,
     })
 }
