@@ -1,7 +1,8 @@
 //! `fluoray study [CONFIG] [--quick] [--out DIR]`: flags -> `study::run` -> the FOM table.
-//! Speed against accuracy on one scene (the LED at volume fraction 0.12 by default): traces the grid of methods on a doubling ladder
-//! of photon counts against a cached high-count reference and writes `study.csv`,
-//! `study.json`, `fom.md` and `speed_accuracy.png` / `.svg` (see `crate::study`).
+//! Speed against accuracy on one scene (the LED at volume fraction 0.12 by default; any
+//! scene, its figures chosen from its detectors): traces the grid of methods on a doubling
+//! ladder of photon counts against a cached high-count reference and writes `study.csv`,
+//! `rungs.csv`, `study.json`, `fom.md` and `speed_accuracy.png` / `.svg` (see `crate::study`).
 
 use super::flags::{config_or_bundled, threads_of};
 use crate::error::Error;
@@ -58,13 +59,17 @@ pub fn study(a: &StudyArgs) -> Result<(), Error> {
     };
     let report = crate::study::run(&req, &mut |line| eprintln!("{line}"))?;
     println!("{}", report.markdown);
-    for (k, r) in &report.poly_over_mono_fom_xy {
-        println!("poly / mono FOM of xy at {k}: {r:.2}");
+    let keys: Vec<&str> = report.plan.figures.iter().map(|f| f.key.as_str()).collect();
+    for (k, r) in &report.poly_over_mono {
+        let r: Vec<String> = (keys.iter().zip(r))
+            .map(|(k, r)| format!("{k} {r:.2}"))
+            .collect();
+        println!("poly / mono FOM at {k}: {}", r.join(", "));
     }
-    if let (Some(w), Some(ratio)) = (&report.winner, report.winner_fom_xy_ratio) {
+    for w in &report.winners {
         println!(
-            "winner (highest xy FOM without a significant systematic error): {w}, FOM_xy {ratio:.2} x {}",
-            report.baselines[0]
+            "winner for {} (highest FOM without a significant systematic error): {}, FOM {:.2} x {}, {:.2} x {}",
+            w.figure, w.method, w.over_poly, report.baselines[0], w.over_mono, report.baselines[1]
         );
     }
     eprintln!(

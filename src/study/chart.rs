@@ -1,10 +1,12 @@
 //! `speed_accuracy.png` / `.svg`: root-mean-square error over the seeds against mean wall
-//! time, log-log, in three panels (central-zone xy, d, relative total flux). One colour per
+//! time, log-log, one panel per figure of the scene (the LED: central-zone xy, d, relative
+//! total flux; a slab: Rd, Tt and their colour), three to a row. One colour per
 //! spectral method, one line style per phase model, one marker per bin count, so the legend
 //! (outside the panels) stays short however many methods there are. A grey dashed guide
 //! falls as t^-1/2, the noise-limited slope; a method's systematic error, where it is
 //! significant, is drawn as a thin horizontal line in its colour: its bias floor.
 
+use super::figure::FigureSpec;
 use super::spread::Rung;
 use super::{spectral_axis, MethodSummary, Phase};
 use crate::error::Error;
@@ -14,7 +16,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-const SIZE: (u32, u32) = (1900, 620);
+/// One panel's size, and the title band above the panels.
+const PANEL: (u32, u32) = (550, 560);
+const TITLE_H: u32 = 60;
 /// Width of the legend column at the right.
 const LEGEND_W: u32 = 250;
 const PALETTE: [RGBColor; 6] = [
@@ -27,37 +31,49 @@ const PALETTE: [RGBColor; 6] = [
 ];
 const GREY: RGBColor = RGBColor(120, 120, 120);
 
-/// What a panel plots: title, a rung's RMS error, a method's bias (absolute, if significant).
-struct Quantity {
-    title: &'static str,
-    rms: fn(&Rung) -> f64,
-    bias: fn(&MethodSummary) -> Option<f64>,
+/// What a panel plots: figure `index` of `spec`, a rung's RMS error and a method's bias
+/// floor (the Euclidean length of its biased components, if any is significant).
+struct Quantity<'a> {
+    spec: &'a FigureSpec,
+    index: usize,
 }
 
-const PANELS: [Quantity; 3] = [
-    Quantity {
-        title: "central zone xy: RMS |xy - xy_ref|",
-        rms: |r| r.rms_xy,
-        bias: |m| {
-            (m.bias_x.significant() || m.bias_y.significant())
-                .then(|| m.bias_x.value.hypot(m.bias_y.value))
-        },
-    },
-    Quantity {
-        title: "central zone d: RMS |d - d_ref|",
-        rms: |r| r.rms_d,
-        bias: |m| m.bias_d.significant().then(|| m.bias_d.value.abs()),
-    },
-    Quantity {
-        title: "total flux: RMS |F - F_ref| / F_ref",
-        rms: |r| r.rms_flux_rel,
-        bias: |m| {
-            m.bias_flux_rel
-                .significant()
-                .then(|| m.bias_flux_rel.value.abs())
-        },
-    },
-];
+impl Quantity<'_> {
+    fn title(&self) -> String {
+        let (k, rel) = (&self.spec.key, self.spec.relative());
+        let what = if rel {
+            format!("|{k} - {k}_ref| / {k}_ref")
+        } else {
+            format!("|{k} - {k}_ref|")
+        };
+        format!("{}: RMS {what}", self.spec.title)
+    }
+
+    fn rms(&self, r: &Rung) -> f64 {
+        r.rms[self.index]
+    }
+
+    fn bias(&self, m: &MethodSummary) -> Option<f64> {
+        let b = &m.bias[self.index];
+        (!m.unbiased_in(self.index))
+            .then(|| b.iter().map(|b| b.value * b.value).sum::<f64>().sqrt())
+    }
+}
+
+/// Panels per row and rows for `n` figures: three to a row, four as two by two.
+fn grid(n: usize) -> (usize, usize) {
+    let cols = if n == 4 { 2 } else { n.clamp(1, 3) };
+    (cols, n.max(1).div_ceil(cols))
+}
+
+/// The chart's size in pixels for `n` figures.
+fn size(n: usize) -> (u32, u32) {
+    let (cols, rows) = grid(n);
+    (
+        cols as u32 * PANEL.0 + LEGEND_W,
+        rows as u32 * PANEL.1 + TITLE_H,
+    )
+}
 
 /// Floor for errors of exactly zero on a log axis.
 const FLOOR: f64 = 1e-7;
@@ -70,6 +86,16 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
         return (1e-6, 1.0);
     }
     (lo / 1.5, hi * 1.5)
+}
+
+/// A tick label in seconds with its first significant digit (0.004, 0.02, 0.5, 3.0).
+fn seconds(v: f64) -> String {
+    let digits = if v > 0.0 && v < 1.0 {
+        (-v.log10()).ceil() as usize
+    } else {
+        1
+    };
+    format!("{v:.digits$}")
 }
 
 /// How every series is told apart: colour by spectral method, dash by phase, marker by bins.
@@ -169,11 +195,11 @@ fn panel<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (t0, t1) = bounds(rungs.iter().map(|r| r.wall_s));
-    let biases: Vec<f64> = methods.iter().filter_map(|m| (q.bias)(m)).collect();
-    let errs = rungs.iter().map(|r| (q.rms)(r).max(FLOOR));
+    let biases: Vec<f64> = methods.iter().filter_map(|m| q.bias(m)).collect();
+    let errs = rungs.iter().map(|r| q.rms(r).max(FLOOR));
     let (e0, e1) = bounds(errs.chain(biases.iter().copied()));
     let mut chart = ChartBuilder::on(area)
-        .caption(q.title, (FAMILY, 19))
+        .caption(q.title(), (FAMILY, 17))
         .margin(10)
         .x_label_area_size(45)
         .y_label_area_size(70)
@@ -185,18 +211,18 @@ fn panel<DB: DrawingBackend>(
         .y_desc("RMS error over the seeds")
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 15))
-        .x_labels(6)
-        .y_labels(6)
+        .x_labels(12)
+        .y_labels(8)
         .max_light_lines(2)
         .y_label_formatter(&|v| format!("{v:.0e}"))
-        .x_label_formatter(&|v| format!("{v:.2}"))
+        .x_label_formatter(&|v| seconds(*v))
         .light_line_style(RGBColor(240, 240, 240))
         .draw()
         .map_err(err)?;
     // the t^-1/2 guide through the geometric mean of err * sqrt(t) over the cheapest rungs
     let first = rungs.iter().map(|r| r.photons).min().unwrap_or(0);
     let k: Vec<f64> = (rungs.iter().filter(|r| r.photons == first))
-        .map(|r| ((q.rms)(r) * r.wall_s.sqrt()).ln())
+        .map(|r| (q.rms(r) * r.wall_s.sqrt()).ln())
         .filter(|x| x.is_finite())
         .collect();
     if !k.is_empty() {
@@ -210,12 +236,12 @@ fn panel<DB: DrawingBackend>(
     for m in methods {
         let col = style.colour(&m.spectral);
         let mut pts: Vec<(f64, f64)> = (rungs.iter().filter(|r| r.method == m.method))
-            .map(|r| (r.wall_s, (q.rms)(r).max(FLOOR)))
+            .map(|r| (r.wall_s, q.rms(r).max(FLOOR)))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         polyline(&mut chart, pts.clone(), col.stroke_width(2), dash(m.phase))?;
         markers(&mut chart, &pts, style.marker(m.bins), col)?;
-        if let Some(b) = (q.bias)(m) {
+        if let Some(b) = q.bias(m) {
             let floor = vec![(t0, b), (t1, b)];
             polyline(
                 &mut chart,
@@ -291,6 +317,7 @@ fn legend<DB: DrawingBackend>(
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
+    specs: &[FigureSpec],
     rungs: &[Rung],
     methods: &[MethodSummary],
 ) -> Result<(), String> {
@@ -300,9 +327,11 @@ fn draw<DB: DrawingBackend>(
     let style = Style::new(rungs);
     let mut phases: Vec<Phase> = methods.iter().map(|m| m.phase).collect();
     phases.dedup();
-    let (plots, side) = root.split_horizontally(SIZE.0 - LEGEND_W);
-    for (a, q) in plots.split_evenly((1, 3)).iter().zip(&PANELS) {
-        panel(a, rungs, methods, &style, q)?;
+    let (cols, rows) = grid(specs.len());
+    let (plots, side) = root.split_horizontally(cols as u32 * PANEL.0);
+    let areas = plots.split_evenly((rows, cols));
+    for (index, (a, spec)) in areas.iter().zip(specs).enumerate() {
+        panel(a, rungs, methods, &style, &Quantity { spec, index })?;
     }
     legend(&side, &style, &phases)?;
     root.present().map_err(err)?;
@@ -312,6 +341,7 @@ fn draw<DB: DrawingBackend>(
 /// Write the chart as `png` and `svg`.
 pub fn write_chart(
     title: &str,
+    specs: &[FigureSpec],
     rungs: &[Rung],
     methods: &[MethodSummary],
     png: &Path,
@@ -319,16 +349,36 @@ pub fn write_chart(
 ) -> Result<(), Error> {
     ensure_font();
     let fail = |p: &Path, e: String| Error::runtime(format!("{}: cannot draw: {e}", p.display()));
-    let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    let size = size(specs.len());
+    let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        draw(root, title, rungs, methods).map_err(|e| fail(png, e))?;
+        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        draw(root, title, specs, rungs, methods).map_err(|e| fail(png, e))?;
     }
-    crate::io::write_atomic(png, &encode_rgb8(SIZE.0, SIZE.1, buf))?;
+    crate::io::write_atomic(png, &encode_rgb8(size.0, size.1, buf))?;
     let mut text = String::new();
     {
-        let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-        draw(root, title, rungs, methods).map_err(|e| fail(svg, e))?;
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        draw(root, title, specs, rungs, methods).map_err(|e| fail(svg, e))?;
     }
     crate::io::write_atomic(svg, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn panels_go_three_to_a_row_and_four_two_by_two() {
+        assert_eq!(grid(1), (1, 1));
+        assert_eq!(grid(2), (2, 1));
+        assert_eq!(grid(3), (3, 1));
+        assert_eq!(grid(4), (2, 2));
+        assert_eq!(grid(5), (3, 2));
+        assert_eq!(size(3), (3 * PANEL.0 + LEGEND_W, PANEL.1 + TITLE_H));
+        assert_eq!(seconds(0.0043), "0.004");
+        assert_eq!(seconds(0.02), "0.02");
+        assert_eq!(seconds(0.5), "0.5");
+        assert_eq!(seconds(3.0), "3.0");
+    }
 }

@@ -1,8 +1,10 @@
 //! Speed against accuracy (`fluoray study`): a grid of methods (spectral method x phase
 //! function x spectral bins) on one scene, each traced on a doubling ladder of photon
 //! counts, every rung with several independent seeds. Every cell records its wall time and
-//! the error of the central zone's xy and d and of the total luminous flux against a
-//! high-count reference (the finest method, run once and cached in the output directory).
+//! the error of the scene's figures (`figure::select`: the central zone's xy and d and the
+//! total luminous flux where there is a colour zone; a slab's reflectance, transmittance and
+//! their colour) against a high-count reference (the finest method, run once and cached in
+//! the output directory).
 //! Per rung (`spread`) the root-mean-square error over the seeds is what the chart shows,
 //! and the seeds' spread sigma gives FOM = 1 / (sigma^2 t); per method the FOM is the
 //! geometric mean over the rungs, as ratios to the polychromatic and monochromatic
@@ -11,6 +13,7 @@
 //! told apart from noise.
 
 pub mod chart;
+pub mod figure;
 pub mod measure;
 pub mod method;
 pub mod reference;
@@ -18,7 +21,8 @@ pub mod run;
 pub mod spread;
 pub mod table;
 
-pub use measure::{errors, measure, Errors, Figures, Value};
+pub use figure::{FigureSpec, Quantity};
+pub use measure::{errors, measure, Errors, Figures, Measured, Value};
 pub use method::{spectral_axis, Method, Phase, Spectral};
 pub use run::{run, StudyReport, StudyRequest};
 
@@ -42,6 +46,8 @@ pub struct Plan {
     pub threads: usize,
     /// Why the phase axis is what it is (e.g. Mie optics not available in this build).
     pub phase_note: Option<String>,
+    /// What is measured of every run (chosen from the reference scene's detectors).
+    pub figures: Vec<FigureSpec>,
 }
 
 /// The scene file and the user's overrides the methods are applied to.
@@ -51,6 +57,8 @@ pub struct Base {
     pub name: String,
     pub tree: toml::Table,
     pub overrides: Vec<String>,
+    /// The config's own bin count (with overrides), if it sets one.
+    pub grid_bins: Option<usize>,
 }
 
 impl Base {
@@ -64,6 +72,7 @@ impl Base {
             name: loaded.name,
             tree,
             overrides: overrides.to_vec(),
+            grid_bins: loaded.config.grid.as_ref().and_then(|g| g.bins),
         })
     }
 
@@ -76,9 +85,21 @@ impl Base {
         build_scene(&loaded)
     }
 
-    /// The phase axis this build and scene support: Mie tables and HG at Mie's g where Mie
-    /// optics build, else the config's own phase function (with the reason).
+    /// Whether a body holds phosphor grains (the Mie phase axis applies to them only).
+    pub fn has_grains(&self) -> bool {
+        (self.tree.get("body").and_then(|b| b.as_table()))
+            .is_some_and(|bodies| bodies.values().any(|b| b.get("phosphor").is_some()))
+    }
+
+    /// The phase axis this build and scene support: Mie tables and HG at Mie's g where the
+    /// scene has grains and Mie optics build, else the config's own phase function (with
+    /// the reason).
     pub fn phase_axis(&self) -> (Vec<Phase>, Option<String>) {
+        if !self.has_grains() {
+            let why = "phase axis: the config's own phase function only; no body has \
+                       [phosphor] grains, so Mie tables and HG at Mie's g do not apply";
+            return (vec![Phase::Config], Some(why.into()));
+        }
         let probe = Method {
             spectral: method::spectral("poly").expect("the polychromatic estimator"),
             phase: Phase::MieTable,
@@ -180,19 +201,15 @@ pub struct MethodSummary {
     pub estimator: Estimator,
     pub phase: Phase,
     pub bins: usize,
-    /// 1 / (sigma^2 t) from the seeds' spread, geometric mean over the rungs, 1/s.
-    pub fom_xy: f64,
-    pub fom_d: f64,
-    pub fom_flux: f64,
-    /// FOMs over the polychromatic baseline's (xy, d, flux).
-    pub over_poly: [f64; 3],
-    /// FOMs over the monochromatic baseline's (xy, d, flux).
-    pub over_mono: [f64; 3],
-    pub bias_x: Bias,
-    pub bias_y: Bias,
-    pub bias_d: Bias,
-    /// Relative to the reference flux.
-    pub bias_flux_rel: Bias,
+    /// Per figure: 1 / (sigma^2 t) from the seeds' spread, geometric mean over the rungs, 1/s.
+    pub fom: Vec<f64>,
+    /// Per figure: FOM over the polychromatic baseline's.
+    pub over_poly: Vec<f64>,
+    /// Per figure: FOM over the monochromatic baseline's.
+    pub over_mono: Vec<f64>,
+    /// Per figure and component: the pooled value minus the reference's (relative to it
+    /// where the figure is relative).
+    pub bias: Vec<Vec<Bias>>,
     /// Photons per second (mean over rungs).
     pub photons_per_s: f64,
     /// Warning codes of any of its cells.
@@ -200,14 +217,13 @@ pub struct MethodSummary {
 }
 
 impl MethodSummary {
-    pub fn unbiased(&self) -> bool {
-        ![self.bias_x, self.bias_y, self.bias_d, self.bias_flux_rel]
-            .iter()
-            .any(Bias::significant)
+    /// No component of figure `i` differs significantly from the reference.
+    pub fn unbiased_in(&self, i: usize) -> bool {
+        !self.bias[i].iter().any(Bias::significant)
     }
 
-    fn foms(&self) -> [f64; 3] {
-        [self.fom_xy, self.fom_d, self.fom_flux]
+    pub fn unbiased(&self) -> bool {
+        (0..self.bias.len()).all(|i| self.unbiased_in(i))
     }
 }
 
@@ -220,41 +236,52 @@ fn geo_mean(v: impl Iterator<Item = f64>) -> f64 {
     (s / n).exp()
 }
 
+/// The systematic errors of `cells` in figure `i`, per component.
+fn biases(cells: &[&Cell], reference: &Figures, i: usize, k: f64) -> Vec<Bias> {
+    let over = |v: Value| Value {
+        value: v.value / k,
+        std_error: v.std_error / k,
+    };
+    (reference.values[i].components.iter().enumerate())
+        .map(|(c, r)| {
+            let pool = pooled(
+                cells
+                    .iter()
+                    .map(|cell| over(cell.figures.values[i].components[c])),
+            );
+            Bias::of(pool, over(*r))
+        })
+        .collect()
+}
+
 /// The summary of method `m` from its `cells` and `rungs`.
 fn summarise(
     m: &Method,
     cells: &[&Cell],
     rungs: &[&spread::Rung],
     reference: &Figures,
+    specs: &[FigureSpec],
 ) -> MethodSummary {
-    let flux_rel = |f: &Figures| Value {
-        value: f.flux_lm.value / reference.flux_lm.value,
-        std_error: f.flux_lm.std_error / reference.flux_lm.value,
-    };
     let mut warnings: Vec<String> = (cells.iter())
         .flat_map(|c| c.figures.warnings.iter().cloned())
         .collect();
     warnings.sort();
     warnings.dedup();
-    let pool = |f: fn(&Figures) -> Value| pooled(cells.iter().map(|c| f(&c.figures)));
+    let n = specs.len();
     MethodSummary {
         method: m.label(),
         spectral: m.spectral.label.to_string(),
         estimator: m.estimator(),
         phase: m.phase,
         bins: m.bins,
-        fom_xy: geo_mean(rungs.iter().map(|r| r.fom_xy)),
-        fom_d: geo_mean(rungs.iter().map(|r| r.fom_d)),
-        fom_flux: geo_mean(rungs.iter().map(|r| r.fom_flux)),
-        over_poly: [f64::NAN; 3],
-        over_mono: [f64::NAN; 3],
-        bias_x: Bias::of(pool(|f| f.x), reference.x),
-        bias_y: Bias::of(pool(|f| f.y), reference.y),
-        bias_d: Bias::of(pool(|f| f.d), reference.d),
-        bias_flux_rel: Bias::of(
-            pooled(cells.iter().map(|c| flux_rel(&c.figures))),
-            flux_rel(reference),
-        ),
+        fom: (0..n)
+            .map(|i| geo_mean(rungs.iter().map(|r| r.fom[i])))
+            .collect(),
+        over_poly: vec![f64::NAN; n],
+        over_mono: vec![f64::NAN; n],
+        bias: (specs.iter().enumerate())
+            .map(|(i, s)| biases(cells, reference, i, measure::scale(s, &reference.values[i])))
+            .collect(),
         photons_per_s: mean_of(
             cells
                 .iter()
@@ -276,6 +303,7 @@ pub fn summarise_methods(
     cells: &[Cell],
     rungs: &[spread::Rung],
     reference: &Figures,
+    specs: &[FigureSpec],
     baselines: [&Method; 2],
 ) -> Vec<MethodSummary> {
     let mut out: Vec<MethodSummary> = methods
@@ -284,31 +312,55 @@ pub fn summarise_methods(
             let label = m.label();
             let cs: Vec<&Cell> = cells.iter().filter(|c| c.method == label).collect();
             let rs: Vec<&spread::Rung> = rungs.iter().filter(|r| r.method == label).collect();
-            summarise(m, &cs, &rs, reference)
+            summarise(m, &cs, &rs, reference, specs)
         })
         .collect();
-    let fom_of = |b: &Method| out.iter().find(|s| s.method == b.label()).map(|s| s.foms());
+    let fom_of = |b: &Method| (out.iter().find(|s| s.method == b.label())).map(|s| s.fom.clone());
     let (poly, mono) = (fom_of(baselines[0]), fom_of(baselines[1]));
-    let ratio = |a: [f64; 3], b: Option<[f64; 3]>| match b {
-        Some(b) => [a[0] / b[0], a[1] / b[1], a[2] / b[2]],
-        None => [f64::NAN; 3],
+    let ratio = |a: &[f64], b: &Option<Vec<f64>>| match b {
+        Some(b) => a.iter().zip(b).map(|(a, b)| a / b).collect(),
+        None => vec![f64::NAN; a.len()],
     };
     for s in &mut out {
-        s.over_poly = ratio(s.foms(), poly);
-        s.over_mono = ratio(s.foms(), mono);
+        s.over_poly = ratio(&s.fom, &poly);
+        s.over_mono = ratio(&s.fom, &mono);
     }
     out
 }
 
-/// The method with the highest xy FOM among those without a significant systematic error
-/// (and among all, if none is free of one).
-pub fn winner(summaries: &[MethodSummary]) -> Option<&MethodSummary> {
-    let by_fom = |a: &&MethodSummary, b: &&MethodSummary| a.fom_xy.total_cmp(&b.fom_xy);
-    summaries
-        .iter()
-        .filter(|s| s.unbiased())
-        .max_by(by_fom)
-        .or_else(|| summaries.iter().max_by(by_fom))
+/// The best method for one figure.
+#[derive(Clone, Debug, Serialize)]
+pub struct Winner {
+    pub figure: String,
+    pub method: String,
+    pub fom: f64,
+    pub over_poly: f64,
+    pub over_mono: f64,
+    /// False where every method has a significant systematic error in this figure (the
+    /// winner is then the highest FOM of all).
+    pub unbiased: bool,
+}
+
+/// Per figure, the method with the highest FOM among those without a significant
+/// systematic error in that figure (among all, if none is free of one).
+pub fn winners(summaries: &[MethodSummary], specs: &[FigureSpec]) -> Vec<Winner> {
+    let mut out = Vec::new();
+    for (i, spec) in specs.iter().enumerate() {
+        let by_fom = |a: &&MethodSummary, b: &&MethodSummary| a.fom[i].total_cmp(&b.fom[i]);
+        let best = (summaries.iter().filter(|s| s.unbiased_in(i))).max_by(by_fom);
+        let Some(w) = best.or_else(|| summaries.iter().max_by(by_fom)) else {
+            continue;
+        };
+        out.push(Winner {
+            figure: spec.key.clone(),
+            method: w.method.clone(),
+            fom: w.fom[i],
+            over_poly: w.over_poly[i],
+            over_mono: w.over_mono[i],
+            unbiased: w.unbiased_in(i),
+        });
+    }
+    out
 }
 
 #[cfg(test)]
@@ -335,5 +387,103 @@ mod tests {
         assert_eq!(ladder(1, 65), None);
         assert_eq!(ladder(3, 64), None);
         assert_eq!(ladder(32_000, 64), None);
+    }
+
+    /// A cell of a slab study (figures Rd and xy_r) of `method` at `photons`.
+    fn slab_cell(method: &Method, photons: u64, rd: f64, x: f64, wall_s: f64) -> Cell {
+        let v = |value| Value {
+            value,
+            std_error: 0.001,
+        };
+        let figures = Figures {
+            values: vec![
+                Measured {
+                    key: "Rd".into(),
+                    components: vec![v(rd)],
+                },
+                Measured {
+                    key: "xy_r".into(),
+                    components: vec![v(x), v(0.4)],
+                },
+            ],
+            photons,
+            wall_s,
+            warnings: vec![],
+        };
+        Cell {
+            method: method.label(),
+            spectral: method.spectral.label.into(),
+            estimator: method.estimator(),
+            phase: method.phase,
+            bins: method.bins,
+            rung: 0,
+            seed: 1,
+            errors: errors(&figures, &figures, &slab_specs()),
+            figures,
+        }
+    }
+
+    fn slab_specs() -> Vec<FigureSpec> {
+        let spec = |key: &str, quantity| FigureSpec {
+            key: key.into(),
+            title: key.into(),
+            quantity,
+        };
+        let figure = "reflect.diffuse".to_string();
+        vec![
+            spec(
+                "Rd",
+                Quantity::PowerFraction {
+                    figure: figure.clone(),
+                },
+            ),
+            spec("xy_r", Quantity::Chromaticity { figure }),
+        ]
+    }
+
+    #[test]
+    fn slab_foms_ratios_and_winners_of_fixed_cells() {
+        let at = |label| Method {
+            spectral: method::spectral(label).unwrap(),
+            phase: Phase::Config,
+            bins: 1,
+        };
+        let (poly, mono) = (at("poly"), at("mono"));
+        let reference = slab_cell(&poly, 1, 0.1, 0.3, 1.0).figures;
+        // poly: Rd 0.10 +- 0.01 (seeds 0.09, 0.11: variance 2e-4), x exact, 1 s a run;
+        // mono: Rd spread 0.02 (variance 8e-4) in 0.5 s, x biased +0.05 on every seed
+        let cells = vec![
+            slab_cell(&poly, 100, 0.09, 0.30, 1.0),
+            slab_cell(&poly, 100, 0.11, 0.30, 1.0),
+            slab_cell(&mono, 100, 0.08, 0.35, 0.5),
+            slab_cell(&mono, 100, 0.12, 0.35, 0.5),
+        ];
+        let specs = slab_specs();
+        let rungs = spread::rungs(&cells, &reference, &specs);
+        let s = summarise_methods(
+            &[poly, mono],
+            &cells,
+            &rungs,
+            &reference,
+            &specs,
+            [&poly, &mono],
+        );
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+        assert!(close(s[0].fom[0], 1.0 / (2e-4 * 1.0)));
+        assert!(close(s[1].fom[0], 1.0 / (8e-4 * 0.5)));
+        // FOM_poly / FOM_mono = 5000 / 2500
+        assert!(close(s[0].over_mono[0], 2.0) && close(s[1].over_poly[0], 0.5));
+        assert_eq!(s[0].over_poly[0], 1.0);
+        // x: no spread at all, so no finite FOM (NaN ratios, not a zero division's inf)
+        assert!(s[0].fom[1].is_nan());
+        // mono's x is 0.05 off, about 40 standard errors: biased in xy_r only
+        assert!(s[1].bias[1][0].significant() && !s[1].bias[1][1].significant());
+        assert!(s[1].unbiased_in(0) && !s[1].unbiased_in(1) && !s[1].unbiased());
+        let w = winners(&s, &specs);
+        assert_eq!(
+            (w[0].figure.as_str(), w[0].method.as_str()),
+            ("Rd", "poly-hg-1")
+        );
+        assert!(w[0].unbiased && close(w[0].over_mono, 2.0));
     }
 }

@@ -1,9 +1,10 @@
 //! The study's reference: the finest method at a high photon count, traced once and cached
 //! in the output directory as `reference-<key>.json`, the key being the built scene's hash
 //! (grid, media, geometry, sources, estimator), the photon count and the seed, so a rerun
-//! on the same scene skips it and any change to the scene traces it afresh.
+//! on the same scene skips it and any change to the scene, or to the figures measured of
+//! it, traces it afresh.
 
-use super::{Base, Figures, Method};
+use super::{Base, FigureSpec, Figures, Method};
 use crate::engine::{self, progress::photon_bar, Engine, TraceOptions};
 use crate::error::Error;
 use crate::scene::Scene;
@@ -40,13 +41,14 @@ pub fn load_or_run(
     seed: u64,
     threads: usize,
     out: &Path,
+    specs: &[FigureSpec],
 ) -> Result<(Figures, bool), Error> {
     let scene = base.scene(method, photons, seed)?;
     let k = key(&scene);
     let p = path(out, &k);
     if let Ok(text) = std::fs::read_to_string(&p) {
         match serde_json::from_str::<CachedReference>(&text) {
-            Ok(c) if c.key == k => return Ok((c.figures, true)),
+            Ok(c) if c.key == k && c.figures.matches(specs) => return Ok((c.figures, true)),
             _ => eprintln!(
                 "{}: not a reference of this scene; tracing it again",
                 p.display()
@@ -60,7 +62,7 @@ pub fn load_or_run(
         TraceOptions::new(Engine::Pipeline, threads).on_batch(&mut inc),
     );
     bar.finish_and_clear();
-    let figures = super::measure(&scene, &r, &base.config)?;
+    let figures = super::measure(&scene, &r, &base.config, specs)?;
     let c = CachedReference {
         key: k,
         method: method.label(),

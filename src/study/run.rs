@@ -4,7 +4,8 @@
 
 use super::method::spectral;
 use super::spread::{rungs, Rung};
-use super::{chart, reference, table, Base, Cell, Figures, Method, MethodSummary, Plan};
+use super::{chart, figure, reference, table, Base, Cell, Figures, Method, MethodSummary, Plan};
+use super::{FigureSpec, Winner};
 use crate::engine::{self, Engine, TraceOptions};
 use crate::error::Error;
 use serde::Serialize;
@@ -55,12 +56,10 @@ pub struct StudyReport {
     pub reference_cached: bool,
     /// Per-method summaries.
     pub methods: Vec<MethodSummary>,
-    /// The highest xy FOM without a significant systematic error.
-    pub winner: Option<String>,
-    /// Its xy FOM over the polychromatic baseline's.
-    pub winner_fom_xy_ratio: Option<f64>,
-    /// poly / mono FOM of xy at each (phase, bins).
-    pub poly_over_mono_fom_xy: Vec<(String, f64)>,
+    /// Per figure: the highest FOM without a significant systematic error in it.
+    pub winners: Vec<Winner>,
+    /// poly / mono FOM of every figure at each (phase, bins).
+    pub poly_over_mono: Vec<(String, Vec<f64>)>,
     /// Every (method, rung) over its seeds: RMS error, spread, FOM.
     pub rungs: Vec<Rung>,
     /// Every traced cell.
@@ -79,7 +78,7 @@ pub struct StudyReport {
 pub fn run(req: &StudyRequest, log: &mut dyn FnMut(&str)) -> Result<StudyReport, Error> {
     let started = Instant::now();
     let base = Base::load(&req.config, &req.overrides)?;
-    let (plan, baselines) = plan_of(req, &base, log)?;
+    let (mut plan, baselines) = plan_of(req, &base, log)?;
     let out = req.out.clone().unwrap_or_else(|| {
         let suffix = if req.quick { "-quick" } else { "" };
         Path::new("out")
@@ -90,7 +89,12 @@ pub fn run(req: &StudyRequest, log: &mut dyn FnMut(&str)) -> Result<StudyReport,
     for m in &plan.methods {
         base.scene(m, plan.ladder[0], 1)?;
     }
-    base.scene(&plan.reference, plan.reference_photons, plan.reference_seed)?;
+    let probe = base.scene(&plan.reference, plan.reference_photons, plan.reference_seed)?;
+    let selection = figure::select(&probe);
+    for n in &selection.notes {
+        log(&format!("note: {n}"));
+    }
+    plan.figures = selection.figures;
     // claimed (created, probed, locked) after validation and before the reference is traced
     let _lock = crate::io::outdir::claim(&out, "study.json")?;
     log(&format!(
@@ -111,40 +115,34 @@ pub fn run(req: &StudyRequest, log: &mut dyn FnMut(&str)) -> Result<StudyReport,
         plan.reference_seed,
         plan.threads,
         &out,
+        &plan.figures,
     )?;
     log(&format!(
-        "reference {}{}: xy = ({:.5} +- {:.5}, {:.5} +- {:.5}), d = {:.4} +- {:.4}, flux {:.4} +- {:.4} lm",
+        "reference {}{}: {}",
         plan.reference.label(),
         if cached { " (cached)" } else { "" },
-        reference.x.value,
-        reference.x.std_error,
-        reference.y.value,
-        reference.y.std_error,
-        reference.d.value,
-        reference.d.std_error,
-        reference.flux_lm.value,
-        reference.flux_lm.std_error
+        describe(&plan.figures, &reference)
     ));
     let cells = trace_cells(&base, &plan, &reference, log)?;
-    let rungs = rungs(&cells, &reference);
+    let rungs = rungs(&cells, &reference, &plan.figures);
     let summaries = super::summarise_methods(
         &plan.methods,
         &cells,
         &rungs,
         &reference,
+        &plan.figures,
         [&baselines[0], &baselines[1]],
     );
-    let win = super::winner(&summaries);
+    let winners = super::winners(&summaries, &plan.figures);
     let baselines = baselines.map(|b| b.label());
     let report = StudyReport {
         scene: base.name.clone(),
         config: req.config.display().to_string(),
         quick: req.quick,
         reference_cached: cached,
-        winner: win.map(|w| w.method.clone()),
-        winner_fom_xy_ratio: win.map(|w| w.over_poly[0]),
-        poly_over_mono_fom_xy: poly_over_mono(&summaries),
-        markdown: table::markdown(&summaries, &baselines),
+        poly_over_mono: poly_over_mono(&summaries),
+        markdown: table::markdown(&plan.figures, &summaries, &winners, &baselines),
+        winners,
         baselines,
         wall_s: started.elapsed().as_secs_f64(),
         plan,
@@ -177,6 +175,7 @@ fn plan_of(
     if bins.is_empty() {
         return Err(Error::input("--bins: need at least one bin count"));
     }
+    let bins = bins_axis(bins, base.grid_bins, log);
     let (base_n, rungs, ref_n) = if req.quick {
         (4_000, 4, 1_000_000)
     } else {
@@ -235,6 +234,7 @@ fn plan_of(
         seeds,
         threads: req.threads,
         phase_note,
+        figures: Vec::new(),
     };
     // today's estimators at the config's usual 64 bins
     let at = |spectral| Method {
@@ -243,6 +243,34 @@ fn plan_of(
         bins: if bins.contains(&64) { 64 } else { bins[0] },
     };
     Ok((plan, [at(poly), at(mono)]))
+}
+
+/// The bin axis on this scene: a one-bin (grey) grid keeps its one bin, since more bins
+/// would resolve no spectrum and only cost time.
+fn bins_axis(bins: Vec<usize>, grid_bins: Option<usize>, log: &mut dyn FnMut(&str)) -> Vec<usize> {
+    if grid_bins != Some(1) || bins == [1] {
+        return bins;
+    }
+    log(&format!(
+        "note: bin axis: 1 only; the config's grid has one bin (grey), so {bins:?} bins \
+         would resolve no spectrum"
+    ));
+    vec![1]
+}
+
+/// The figures of `f` with their standard errors, for the log.
+fn describe(specs: &[FigureSpec], f: &Figures) -> String {
+    let mut parts = Vec::new();
+    for (spec, m) in specs.iter().zip(&f.values) {
+        let c: Vec<String> = (m.components.iter())
+            .map(|v| format!("{:.5} +- {:.5}", v.value, v.std_error))
+            .collect();
+        parts.push(match c.len() {
+            1 => format!("{} = {}", spec.key, c[0]),
+            _ => format!("{} = ({})", spec.key, c.join(", ")),
+        });
+    }
+    parts.join(", ")
 }
 
 /// Trace every method at every rung with every seed. Rungs and seeds outside, methods
@@ -263,10 +291,19 @@ fn trace_cells(
             }
         }
         let done = &cells[cells.len() - plan.seeds * plan.methods.len()..];
-        for rung in rungs(done, reference) {
+        for rung in rungs(done, reference, &plan.figures) {
+            let rms: Vec<String> = (plan.figures.iter().zip(&rung.rms))
+                .map(|(s, e)| format!("rms {} {e:.2e}", s.key))
+                .collect();
             log(&format!(
-                "{:<16} {:>8} photons x {} seeds {:>7.2} s  rms |dxy| {:.2e}  |dd| {:.2e}  |dF|/F {:.2e}  FOM_xy {:.3e}",
-                rung.method, n, rung.seeds, rung.wall_s, rung.rms_xy, rung.rms_d, rung.rms_flux_rel, rung.fom_xy
+                "{:<18} {:>8} photons x {} seeds {:>7.3} s  {}  FOM_{} {:.3e}",
+                rung.method,
+                n,
+                rung.seeds,
+                rung.wall_s,
+                rms.join("  "),
+                plan.figures[0].key,
+                rung.fom[0]
             ));
         }
     }
@@ -283,8 +320,8 @@ fn trace_cell(
 ) -> Result<Cell, Error> {
     let scene = base.scene(m, n, seed)?;
     let result = engine::trace(&scene, TraceOptions::new(Engine::Pipeline, plan.threads));
-    let figures = super::measure(&scene, &result, &base.config)?;
-    let errors = super::errors(&figures, reference);
+    let figures = super::measure(&scene, &result, &base.config, &plan.figures)?;
+    let errors = super::errors(&figures, reference, &plan.figures);
     Ok(Cell {
         method: m.label(),
         spectral: m.spectral.label.to_string(),
@@ -298,18 +335,16 @@ fn trace_cell(
     })
 }
 
-/// Polychromatic over monochromatic FOM of xy for each phase and bin count in both.
-fn poly_over_mono(s: &[MethodSummary]) -> Vec<(String, f64)> {
+/// Polychromatic over monochromatic FOM of every figure for each phase and bin count in both.
+fn poly_over_mono(s: &[MethodSummary]) -> Vec<(String, Vec<f64>)> {
     s.iter()
         .filter(|p| p.spectral == "poly")
         .filter_map(|p| {
             let m = s
                 .iter()
                 .find(|m| m.spectral == "mono" && m.phase == p.phase && m.bins == p.bins)?;
-            Some((
-                format!("{}-{}", p.phase.label(), p.bins),
-                p.fom_xy / m.fom_xy,
-            ))
+            let r = p.fom.iter().zip(&m.fom).map(|(a, b)| a / b).collect();
+            Some((format!("{}-{}", p.phase.label(), p.bins), r))
         })
         .collect()
 }
@@ -317,10 +352,14 @@ fn poly_over_mono(s: &[MethodSummary]) -> Vec<(String, f64)> {
 /// study.csv, fom.md, the chart and study.json (last).
 fn write_files(r: &StudyReport) -> Result<(), Error> {
     let out = &r.out;
-    crate::io::write_atomic(&out.join("study.csv"), table::csv(&r.cells).as_bytes())?;
+    let specs = &r.plan.figures;
+    crate::io::write_atomic(
+        &out.join("study.csv"),
+        table::csv(specs, &r.cells).as_bytes(),
+    )?;
     crate::io::write_atomic(
         &out.join("rungs.csv"),
-        table::rungs_csv(&r.rungs).as_bytes(),
+        table::rungs_csv(specs, &r.rungs).as_bytes(),
     )?;
     crate::io::write_atomic(&out.join("fom.md"), r.markdown.as_bytes())?;
     let title = format!(
@@ -332,6 +371,7 @@ fn write_files(r: &StudyReport) -> Result<(), Error> {
     );
     chart::write_chart(
         &title,
+        specs,
         &r.rungs,
         &r.methods,
         &out.join("speed_accuracy.png"),
