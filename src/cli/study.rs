@@ -68,7 +68,7 @@ pub fn study(a: &StudyArgs) -> Result<(), Error> {
     }
     for w in &report.winners {
         println!(
-            "winner for {} (highest FOM without a significant systematic error): {}, FOM {:.2} x {}, {:.2} x {}",
+            "winner for {} (highest FOM without a significant systematic error in any figure): {}, FOM {:.2} x {}, {:.2} x {}",
             w.figure, w.method, w.over_poly, report.baselines[0], w.over_mono, report.baselines[1]
         );
     }

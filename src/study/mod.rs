@@ -336,19 +336,46 @@ pub struct Winner {
     pub fom: f64,
     pub over_poly: f64,
     pub over_mono: f64,
-    /// False where every method has a significant systematic error in this figure (the
-    /// winner is then the highest FOM of all).
-    pub unbiased: bool,
+    /// Which methods it was chosen among.
+    pub among: Candidates,
 }
 
-/// Per figure, the method with the highest FOM among those without a significant
-/// systematic error in that figure (among all, if none is free of one).
+/// The methods a winner is chosen among: those without a significant systematic error in
+/// any figure (a model error such as HG for Mie shows in some figures and hides in the
+/// noise of others); failing any, those without one in this figure; failing that, all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Candidates {
+    UnbiasedEverywhere,
+    UnbiasedInThisFigure,
+    All,
+}
+
+/// Per figure, the method with the highest FOM among the `Candidates`.
 pub fn winners(summaries: &[MethodSummary], specs: &[FigureSpec]) -> Vec<Winner> {
     let mut out = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
-        let by_fom = |a: &&MethodSummary, b: &&MethodSummary| a.fom[i].total_cmp(&b.fom[i]);
-        let best = (summaries.iter().filter(|s| s.unbiased_in(i))).max_by(by_fom);
-        let Some(w) = best.or_else(|| summaries.iter().max_by(by_fom)) else {
+        // a FOM that is not a number (no spread) never wins
+        let key = |s: &MethodSummary| {
+            if s.fom[i].is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                s.fom[i]
+            }
+        };
+        let by_fom = |a: &&MethodSummary, b: &&MethodSummary| key(a).total_cmp(&key(b));
+        let among = |c: Candidates| {
+            let keep = |s: &&MethodSummary| match c {
+                Candidates::UnbiasedEverywhere => s.unbiased(),
+                Candidates::UnbiasedInThisFigure => s.unbiased_in(i),
+                Candidates::All => true,
+            };
+            summaries.iter().filter(keep).max_by(by_fom).map(|w| (w, c))
+        };
+        let best = among(Candidates::UnbiasedEverywhere)
+            .or_else(|| among(Candidates::UnbiasedInThisFigure))
+            .or_else(|| among(Candidates::All));
+        let Some((w, among)) = best else {
             continue;
         };
         out.push(Winner {
@@ -357,7 +384,7 @@ pub fn winners(summaries: &[MethodSummary], specs: &[FigureSpec]) -> Vec<Winner>
             fom: w.fom[i],
             over_poly: w.over_poly[i],
             over_mono: w.over_mono[i],
-            unbiased: w.unbiased_in(i),
+            among,
         });
     }
     out
@@ -484,6 +511,17 @@ mod tests {
             (w[0].figure.as_str(), w[0].method.as_str()),
             ("Rd", "poly-hg-1")
         );
-        assert!(w[0].unbiased && close(w[0].over_mono, 2.0));
+        assert!(w[0].among == Candidates::UnbiasedEverywhere && close(w[0].over_mono, 2.0));
+        // mono, biased in xy_r, does not win Rd even where poly has no Rd FOM...
+        let mut t = s.clone();
+        t[0].fom[0] = f64::NAN;
+        assert_eq!(winners(&t, &specs)[0].method, "poly-hg-1");
+        // ...unless no method is unbiased everywhere
+        t[0].bias[0][0].z = 5.0;
+        let w = winners(&t, &specs);
+        assert_eq!(
+            (w[0].method.as_str(), w[0].among),
+            ("mono-hg-1", Candidates::UnbiasedInThisFigure)
+        );
     }
 }

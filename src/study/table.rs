@@ -5,7 +5,7 @@
 
 use super::figure::FigureSpec;
 use super::spread::Rung;
-use super::{Bias, Cell, MethodSummary, Winner};
+use super::{Bias, Candidates, Cell, MethodSummary, Winner};
 use std::fmt::Write;
 
 /// `study.csv`'s header for `specs`.
@@ -137,14 +137,14 @@ fn fom_table(s: &mut String, specs: &[FigureSpec], summaries: &[MethodSummary]) 
 fn winner_table(s: &mut String, winners: &[Winner]) {
     let _ = writeln!(
         s,
-        "| figure | winner (highest FOM, no significant systematic error) | FOM | / poly | / mono |"
+        "| figure | winner (highest FOM, no significant systematic error in any figure) | FOM | / poly | / mono |"
     );
     let _ = writeln!(s, "|---|---|---:|---:|---:|");
     for w in winners {
-        let note = if w.unbiased {
-            ""
-        } else {
-            " (every method biased)"
+        let note = match w.among {
+            Candidates::UnbiasedEverywhere => "",
+            Candidates::UnbiasedInThisFigure => " (every method biased in some figure)",
+            Candidates::All => " (every method biased in this figure)",
         };
         let _ = writeln!(
             s,
