@@ -88,6 +88,16 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo / 1.5, hi * 1.5)
 }
 
+/// `v` where its leading digit is 1, 2 or 5 (the ticks that keep a log axis readable; the
+/// others keep their grid line and lose their label), else `None`.
+fn one_two_five(v: f64) -> Option<f64> {
+    let m = v / 10f64.powf(v.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .any(|d| (m - d).abs() < 1e-6 * d)
+        .then_some(v)
+}
+
 /// A tick label in seconds with its first significant digit (0.004, 0.02, 0.5, 3.0).
 fn seconds(v: f64) -> String {
     let digits = if v > 0.0 && v < 1.0 {
@@ -212,10 +222,11 @@ fn panel<DB: DrawingBackend>(
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 15))
         .x_labels(12)
-        .y_labels(8)
+        .y_labels(12)
         .max_light_lines(2)
-        .y_label_formatter(&|v| format!("{v:.0e}"))
-        .x_label_formatter(&|v| seconds(*v))
+        .y_label_formatter(&|v| one_two_five(*v).map_or(String::new(), |_| format!("{v:.0e}")))
+        .x_label_formatter(&|v| one_two_five(*v).map_or(String::new(), seconds))
+        .bold_line_style(RGBColor(215, 215, 215))
         .light_line_style(RGBColor(240, 240, 240))
         .draw()
         .map_err(err)?;
@@ -380,5 +391,9 @@ mod tests {
         assert_eq!(seconds(0.02), "0.02");
         assert_eq!(seconds(0.5), "0.5");
         assert_eq!(seconds(3.0), "3.0");
+        assert_eq!(one_two_five(0.05), Some(0.05));
+        assert_eq!(one_two_five(2e-3), Some(2e-3));
+        assert_eq!(one_two_five(7.0), None);
+        assert_eq!(one_two_five(0.3), None);
     }
 }
