@@ -151,6 +151,49 @@ impl PhotonBatch {
         i
     }
 
+    /// Overwrite photon `d` with photon `k` of `src`, every column (hero lanes included);
+    /// its random stream moves here (swapped with `d`'s). The one place besides `push` and
+    /// `compact` that lists the columns: refilled lanes use it.
+    pub fn copy_photon_from(&mut self, d: usize, src: &mut PhotonBatch, k: usize) {
+        let nb = self.bins;
+        self.pos[d] = src.pos[k];
+        self.dir[d] = src.dir[k];
+        self.weight[d] = src.weight[k];
+        self.spectrum[d * nb..(d + 1) * nb].copy_from_slice(src.row(k));
+        self.bin[d] = src.bin[k];
+        self.region[d] = src.region[k];
+        self.fate[d] = src.fate[k];
+        self.hit[d] = src.hit[k];
+        self.events[d] = src.events[k];
+        self.scatters[d] = src.scatters[k];
+        self.initial_weight[d] = src.initial_weight[k];
+        self.photon[d] = src.photon[k];
+        std::mem::swap(&mut self.rng[d], &mut src.rng[k]);
+        self.hero.copy_row_from(d, &src.hero, k);
+    }
+
+    /// Append photon `k` of `src` with every column (hero lanes included) and a copy of its
+    /// stream; returns its index.
+    pub fn push_photon_from(&mut self, src: &PhotonBatch, k: usize) -> usize {
+        let i = self.push(
+            src.pos[k],
+            src.dir[k],
+            src.weight[k],
+            src.bin[k],
+            src.region[k],
+            src.photon[k],
+            src.rng[k].clone(),
+        );
+        self.row_mut(i).copy_from_slice(src.row(k));
+        self.fate[i] = src.fate[k];
+        self.hit[i] = src.hit[k];
+        self.events[i] = src.events[k];
+        self.scatters[i] = src.scatters[k];
+        self.initial_weight[i] = src.initial_weight[k];
+        self.hero.push_row_from(&src.hero, k);
+        i
+    }
+
     pub fn row(&self, i: usize) -> &[f64] {
         &self.spectrum[i * self.bins..(i + 1) * self.bins]
     }
@@ -206,6 +249,68 @@ impl PhotonBatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every column of photon `k` of `b`, as comparable bits.
+    fn columns(b: &PhotonBatch, k: usize) -> String {
+        format!(
+            "{:?} {:?} {} {:?} {} {} {:?} {:?} {} {} {} {} {:?}",
+            b.pos[k],
+            b.dir[k],
+            b.weight[k].to_bits(),
+            b.row(k),
+            b.bin[k],
+            b.region[k],
+            b.fate[k],
+            b.hit[k],
+            b.events[k],
+            b.scatters[k],
+            b.initial_weight[k].to_bits(),
+            b.photon[k],
+            (
+                &b.hero.bin[k * b.hero.lanes..(k + 1) * b.hero.lanes],
+                &b.hero.share[k * b.hero.lanes..(k + 1) * b.hero.lanes],
+                &b.hero.mis[k * b.hero.lanes..(k + 1) * b.hero.lanes],
+            ),
+        )
+    }
+
+    /// A batch of `n` hero photons whose every column differs from photon to photon.
+    fn distinct(n: usize, seed: u64) -> PhotonBatch {
+        let mut b = PhotonBatch::new(3);
+        for k in 0..n {
+            let x = (seed * 100 + k as u64) as f64;
+            let rng = BatchRng::for_photon(seed, k as u64);
+            let i = b.push(DVec3::splat(x), DVec3::X * x, x, k as u16, 1, k as u32, rng);
+            b.row_mut(i).copy_from_slice(&[x, 2.0 * x, 3.0 * x]);
+            b.fate[i] = Fate::Collided;
+            b.hit[i] = Hit::Surface { surface: k as u16 };
+            b.events[i] = 2 * k as u32 + 1;
+            b.scatters[i] = k as u32 + 5;
+            b.initial_weight[i] = x + 0.5;
+            let q = x as u16;
+            b.hero.push(&[q, q + 1]);
+            b.hero.share[2 * i] = x + 0.25;
+            b.hero.mis[2 * i + 1] = x + 0.75;
+        }
+        b
+    }
+
+    #[test]
+    fn copied_and_pushed_photons_carry_every_column_and_their_stream() {
+        let mut src = distinct(3, 1);
+        let mut dst = distinct(2, 2);
+        let want = (columns(&src, 2), columns(&src, 1));
+        let streams = (src.rng[2].clone(), src.rng[1].clone());
+        dst.copy_photon_from(0, &mut src, 2);
+        let i = dst.push_photon_from(&src, 1);
+        assert_eq!(i, 2);
+        assert_eq!((columns(&dst, 0), columns(&dst, 2)), want);
+        // the untouched photon keeps its columns
+        assert_eq!(columns(&dst, 1), columns(&distinct(2, 2), 1));
+        let (mut a, mut b) = streams;
+        assert_eq!(dst.rng[0].next_u64(), a.next_u64());
+        assert_eq!(dst.rng[2].next_u64(), b.next_u64());
+    }
 
     #[test]
     fn compaction_keeps_survivors_in_order() {

@@ -181,8 +181,10 @@ impl<'s> Lanes<'s> {
         let n = self.fresh.len();
         for k in 0..n {
             match self.holes.get(k) {
-                Some(&d) => overwrite_lane(&mut self.lanes, d, &mut self.fresh, k),
-                None => append_lane(&mut self.lanes, &self.fresh, k),
+                Some(&d) => self.lanes.copy_photon_from(d, &mut self.fresh, k),
+                None => {
+                    self.lanes.push_photon_from(&self.fresh, k);
+                }
             }
         }
         self.live += n;
@@ -272,45 +274,6 @@ impl<'s> Lanes<'s> {
         s.diffuse.clear();
         s.power.clear();
     }
-}
-
-/// Put photon `k` of `src` into lane `d` of `dst` (a dead lane); its stream moves with it.
-fn overwrite_lane(dst: &mut PhotonBatch, d: usize, src: &mut PhotonBatch, k: usize) {
-    let nb = dst.bins;
-    dst.pos[d] = src.pos[k];
-    dst.dir[d] = src.dir[k];
-    dst.weight[d] = src.weight[k];
-    dst.spectrum[d * nb..(d + 1) * nb].copy_from_slice(src.row(k));
-    dst.bin[d] = src.bin[k];
-    dst.region[d] = src.region[k];
-    dst.fate[d] = src.fate[k];
-    dst.hit[d] = src.hit[k];
-    dst.events[d] = src.events[k];
-    dst.scatters[d] = src.scatters[k];
-    dst.initial_weight[d] = src.initial_weight[k];
-    dst.photon[d] = src.photon[k];
-    dst.hero.copy_row_from(d, &src.hero, k);
-    std::mem::swap(&mut dst.rng[d], &mut src.rng[k]);
-}
-
-/// Append photon `k` of `src` (fresh from emission) to `dst`.
-fn append_lane(dst: &mut PhotonBatch, src: &PhotonBatch, k: usize) {
-    let i = dst.push(
-        src.pos[k],
-        src.dir[k],
-        src.weight[k],
-        src.bin[k],
-        src.region[k],
-        src.photon[k],
-        src.rng[k].clone(),
-    );
-    dst.row_mut(i).copy_from_slice(src.row(k));
-    dst.fate[i] = src.fate[k];
-    dst.hit[i] = src.hit[k];
-    dst.events[i] = src.events[k];
-    dst.scatters[i] = src.scatters[k];
-    dst.initial_weight[i] = src.initial_weight[k];
-    dst.hero.push_row_from(&src.hero, k);
 }
 
 #[cfg(test)]
