@@ -139,7 +139,13 @@ bins = 36
 fn re_emission_is_isotropic() {
     use fluoray::medium::{HenyeyGreenstein, Medium};
     use fluoray::photon::{ExitBatch, Fate, PhotonBatch};
-    let mut scene = led(&["run.photons=1"]);
+    // polychromatic rows on the uniform grid (the bundled LED runs monochromatic on a colour
+    // grid): bin 5 is blue, bins 0..5 bluer still
+    let mut scene = led(&[
+        "run.photons=1",
+        "run.estimator=\"polychromatic\"",
+        "grid.placement=\"uniform\"",
+    ]);
     // a medium that only absorbs into the phosphor: every collision re-emits
     let nb = scene.grid.bins;
     let fl = scene.media[1].fluorescence.clone();

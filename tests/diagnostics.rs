@@ -53,7 +53,7 @@ fn close_clearance_warns_for_small_grains() {
 #[test]
 fn narrow_lines_warn_with_coarse_bins() {
     // the die's 22 nm FWHM is narrower than two 24 nm bins of a 16-bin grid
-    let w = diagnostics::scene_warnings(&led(&["grid.bins=16"]));
+    let w = diagnostics::scene_warnings(&led(&["grid.bins=16", "grid.placement=\"uniform\""]));
     assert_eq!(codes(&w), ["narrow_line"], "{w:?}");
     assert!(w[0].message.contains("die") && w[0].safer_method.as_ref().unwrap().contains("36"));
     // a parametric emission line of 5 nm under 64 bins (6.1 nm)

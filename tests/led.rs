@@ -49,7 +49,13 @@ fn photon_number_is_conserved_with_qy_one_and_no_losses() {
 
 #[test]
 fn bare_die_shows_its_square_and_its_spectrum() {
-    let scene = led(&["run.photons=40000", "cap.phosphor.volume_fraction=0"]);
+    // the polychromatic packet carries the die's spectrum exactly (a monochromatic photon
+    // only on average)
+    let scene = led(&[
+        "run.photons=40000",
+        "cap.phosphor.volume_fraction=0",
+        "run.estimator=\"polychromatic\"",
+    ]);
     let r = run(&scene, 2);
     // the spectrum leaving the cap is the source's, scaled (Fresnel and the housing are grey)
     let src = emitted_spectrum(&scene, &r);
