@@ -563,6 +563,16 @@ pub struct DetectorConfig {
     /// far_field: also write NAME.ldt (EULUMDAT).
     #[serde(default)]
     pub ldt: Option<bool>,
+    /// heat_map: rings (radial bins) from the axis to `radius_mm`, and depth bins over the
+    /// body's height.
+    #[serde(default)]
+    pub nr: Option<usize>,
+    #[serde(default)]
+    pub nz: Option<usize>,
+    /// heat_map: outer radius of the map, mm (a cylinder: at most, and by default, its
+    /// radius; a slab: required, about the z axis).
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
 }
 
 /// The half-space of directions an escape_hemisphere detector collects (as written; the
@@ -595,6 +605,9 @@ pub enum DetectorKind {
     /// Luminous intensity and colour of light leaving the scene, by vertical and horizontal
     /// angle (a goniophotometer at infinity).
     FarField,
+    /// Heat deposited in a body's volume (W/mm^3), on an (r, z) grid about its axis,
+    /// averaged over azimuth.
+    HeatMap,
 }
 
 /// A body face as written; the build converts it to `geometry::Face`.

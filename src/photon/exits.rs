@@ -1,6 +1,7 @@
 //! Light leaving a body or the scene, as recorded by the refraction stage and binned into
 //! tallies by the detection stage (in batch order, for determinism).
 
+use super::heat::HeatDeposits;
 use super::ledger_term::{LedgerTerm, LEDGER_LEN};
 use crate::geometry::Face;
 use glam::DVec3;
@@ -41,6 +42,8 @@ pub struct ExitBatch {
     pub ledgers: Vec<BatchLedger>,
     /// Record indices sorted by photon, records of one photon in event order.
     pub order: Vec<u32>,
+    /// Where heat was deposited (recorded only for scenes with a heat map).
+    pub heat: HeatDeposits,
 }
 
 /// Energy bookkeeping of one photon or block (docs/model.md, energy ledger): one value per
@@ -97,6 +100,7 @@ impl ExitBatch {
         self.diffuse.clear();
         self.power.clear();
         self.order.clear();
+        self.heat.clear();
         self.emitted.clear();
         self.emitted.resize(self.blocks() * bins, 0.0);
         self.ledgers.clear();
@@ -115,22 +119,11 @@ impl ExitBatch {
         &mut self.emitted[b * self.bins..(b + 1) * self.bins]
     }
 
-    /// Sort the records by photon (a stable counting sort into `order`).
+    /// Sort the exit records and the heat deposits by photon (stable counting sorts).
     pub fn order_by_photon(&mut self) {
-        let mut start = vec![0u32; self.photons as usize + 1];
-        for &p in &self.photon {
-            start[p as usize + 1] += 1;
-        }
-        for j in 1..start.len() {
-            start[j] += start[j - 1];
-        }
-        self.order.clear();
-        self.order.resize(self.photon.len(), 0);
-        for (r, &p) in self.photon.iter().enumerate() {
-            let slot = &mut start[p as usize];
-            self.order[*slot as usize] = r as u32;
-            *slot += 1;
-        }
+        let photons = self.photons as usize;
+        super::heat::order_by_photon(&self.photon, photons, &mut self.order);
+        self.heat.order_by_photon(photons);
     }
 
     pub fn len(&self) -> usize {

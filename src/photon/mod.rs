@@ -2,6 +2,7 @@
 
 pub mod batch;
 pub mod exits;
+pub mod heat;
 pub mod hero_lanes;
 pub mod ledger_term;
 

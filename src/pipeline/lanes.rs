@@ -245,8 +245,8 @@ impl<'s> Lanes<'s> {
         }
     }
 
-    /// Move the records the last step staged into their batches (untagged), each record
-    /// once, in event order.
+    /// Move the records and heat deposits the last step staged into their batches
+    /// (untagged), each once, in event order.
     fn distribute_records(&mut self) {
         let (nb, bs) = (self.staging.bins, self.batch_size as usize);
         let s = &mut self.staging;
@@ -271,6 +271,16 @@ impl<'s> Lanes<'s> {
         s.dir.clear();
         s.diffuse.clear();
         s.power.clear();
+        let h = &mut s.heat;
+        for i in 0..h.len() {
+            let tag = h.photon[i] as usize;
+            let r = tag / bs;
+            let f = self.flights[r].as_mut().expect("deposit's batch in flight");
+            f.exits
+                .heat
+                .push((tag - r * bs) as u32, h.pos[i], h.region[i], h.heat_w[i]);
+        }
+        h.clear();
     }
 }
 
@@ -354,12 +364,30 @@ mod tests {
             .collect()
     }
 
+    /// The heat deposits of `e` in photon order, as bits: photon, position, region, heat.
+    fn deposits(e: &ExitBatch) -> Vec<(u32, [u64; 3], u16, u64)> {
+        let h = &e.heat;
+        (h.order.iter().map(|&r| r as usize))
+            .map(|r| {
+                let p = h.pos[r];
+                let bits = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+                (h.photon[r], bits, h.region[r], h.heat_w[r].to_bits())
+            })
+            .collect()
+    }
+
     #[test]
     fn refilled_lanes_give_every_batch_exactly_as_traced_alone() {
         let led = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
-        // 12 batches, the last one partial, so batches overlap in the lanes and one is short
-        let ov = ["run.photons=3000", "run.batch_size=256"].map(String::from);
-        let scene = crate::scene::load(&led, &ov).unwrap();
+        // 12 batches, the last one partial, so batches overlap in the lanes and one is short;
+        // a heat map, so that collisions record their deposits
+        let text = std::fs::read_to_string(&led).unwrap().replace("\"data/", "\"@CONFIGS@/data/")
+            + "[detector.heat]\nkind = \"heat_map\"\nbody = \"cap\"\n";
+        let text = text
+            .replace("photons = 200000", "photons = 3000")
+            .replace("batch_size = 1024", "batch_size = 256");
+        let scene = crate::scene::test_support::scene_from_toml(&text);
+        assert!(scene.layout.records_heat);
         // 2 in flight: the ring fills and a straggler holds the refill back
         for flights in [FLIGHTS, 2] {
             check_against_alone(&scene, Lanes::with_flights(&scene, flights));
@@ -394,6 +422,7 @@ mod tests {
             assert_eq!(e.ledgers, want.ledgers, "batch {}", e.batch_id);
             assert_eq!(e.emitted, want.emitted, "batch {}", e.batch_id);
             assert_eq!(records(e), records(&want), "batch {}", e.batch_id);
+            assert_eq!(deposits(e), deposits(&want), "batch {}", e.batch_id);
         }
     }
 }

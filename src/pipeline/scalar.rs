@@ -10,7 +10,7 @@ use super::in_order::InOrder;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::detect::detect;
-use crate::systems::{emit::emit, interact::collide, refract::cross, transport::hop};
+use crate::systems::{emit::emit, interact::collide_into, refract::cross, transport::hop};
 use crate::tally::moments::block_photons;
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
@@ -43,10 +43,11 @@ pub fn trace_batch_scalar(
         photon.clear();
         emit(photon, scene, g..g + 1, weight_w, exits);
         loop {
-            let ledger = &mut exits.ledgers[photon.photon[0] as usize];
             match photon.fate[0] {
-                Fate::Propagating => hop(photon, 0, scene, ledger),
-                Fate::Collided => collide(photon, 0, scene, ledger, scratch),
+                Fate::Propagating => {
+                    hop(photon, 0, scene, &mut exits.ledgers[photon.photon[0] as usize])
+                }
+                Fate::Collided => collide_into(photon, 0, scene, exits, scratch),
                 Fate::AtInterface => cross(photon, 0, scene, exits),
                 Fate::Dead => break,
             }

@@ -31,7 +31,7 @@ pub(crate) fn step(
 
     let collided = count(batch, Fate::Collided);
     let t = Instant::now();
-    interact(batch, scene, &mut exits.ledgers, scratch);
+    interact(batch, scene, exits, scratch);
     counters.particle_interaction.record(t, collided);
 
     let t = Instant::now();

@@ -208,6 +208,19 @@ pub fn write_scalar_map(
     values: &[Option<f64>],
     title: &str,
     unit: &str,
+    style: (Palette, bool),
+    path: &Path,
+) -> Result<(), Error> {
+    let axes = ("x (mm)", "y (mm)");
+    write_scalar_map_on_axes(grid, values, (title, unit, axes), style, path)
+}
+
+/// As `write_scalar_map`, the grid's two axes labelled `axes` (horizontal, vertical): a
+/// heat map's cross-section is r against z.
+pub fn write_scalar_map_on_axes(
+    grid: &MapGrid,
+    values: &[Option<f64>],
+    (title, unit, axes): (&str, &str, (&str, &str)),
     (palette, robust): (Palette, bool),
     path: &Path,
 ) -> Result<(), Error> {
@@ -230,8 +243,8 @@ pub fn write_scalar_map(
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("x (mm)")
-            .y_desc("y (mm)")
+            .x_desc(axes.0)
+            .y_desc(axes.1)
             .label_style((FAMILY, 14))
             .axis_desc_style((FAMILY, 16))
             .draw()

@@ -6,6 +6,7 @@ pub mod eulumdat;
 pub mod far_field;
 pub mod font;
 pub mod from_tally;
+pub mod heat_map;
 pub mod ies;
 pub mod lighting;
 pub mod lsc;
@@ -76,6 +77,11 @@ pub fn write_outputs_of(
             }
             crate::tally::DetectorSpec::FarField { ies, ldt, .. } => {
                 write_far_field(scene, &summary, &d.name, out_dir, ies, ldt)?
+            }
+            crate::tally::DetectorSpec::HeatMap { .. } => {
+                let h = heat_map::heat_density(&result.tally, d).expect("a heat map");
+                h.write_csv(&csv::output_path(out_dir, &d.name, "csv")?)?;
+                h.write_png(&d.name, &csv::output_path(out_dir, &d.name, "png")?)?;
             }
             crate::tally::DetectorSpec::SurfaceSpectrum { .. }
             | crate::tally::DetectorSpec::EscapeHemisphere { .. }

@@ -61,6 +61,10 @@ pub struct Summary {
     /// (report/map_figures.rs).
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub map_colour: BTreeMap<String, super::map_figures::MapColour>,
+    /// Each heat_map detector: total heat (W) and its share of the ledger's heat term, the
+    /// peak density (W/mm^3) and where (report/heat_map.rs).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub heat_map: BTreeMap<String, super::heat_map::HeatMapFigures>,
     pub segments_per_photon: f64,
     pub interactions_per_photon: f64,
     pub profile: super::profile::Profile,
@@ -250,11 +254,12 @@ pub fn summarise_with(
     ledger.insert("relative_imbalance".into(), relative_imbalance(t));
     let n = scene.run.photons.max(1) as f64;
     let mut detectors = BTreeMap::new();
-    for d in &scene.layout.detectors {
+    // heat maps have no figure: their cells are voxels (in `heat_map` below)
+    for d in scene.layout.detectors.iter().filter(|d| d.spec.heat_grid().is_none()) {
         let f = scene
             .figures
             .index(&d.name)
-            .expect("every detector has a figure");
+            .expect("every detector but a heat map has a figure");
         let (p, pse) = t
             .figures
             .derived(f, |v| Some(v[0]))
@@ -266,6 +271,7 @@ pub fn summarise_with(
             crate::tally::DetectorSpec::EscapeHemisphere { .. } => "escape_hemisphere",
             crate::tally::DetectorSpec::BoxFaces { .. } => "box_faces",
             crate::tally::DetectorSpec::FarField { .. } => "far_field",
+            crate::tally::DetectorSpec::HeatMap { .. } => unreachable!("filtered out"),
         };
         detectors.insert(
             d.name.clone(),
@@ -371,6 +377,12 @@ pub fn summarise_with(
                 let m = super::map_figures::photometry(scene, t, d)?;
                 Some((d.name.clone(), m.colour()))
             })
+            .collect(),
+        heat_map: scene
+            .layout
+            .detectors
+            .iter()
+            .filter_map(|d| Some((d.name.clone(), super::heat_map::heat_density(t, d)?.figures(t))))
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
         interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,

@@ -1,7 +1,8 @@
 //! Detection: bin one batch's exit records into its statistical blocks' tallies (maps, face
 //! spectra, escape by angle, by hemisphere and by far-field direction (direct and diffuse apart), built-in
 //! escaped/direct/emitted spectra) and figures (power and XYZ per detector and central
-//! zone), and add each block to the run. Records are taken photon by photon, in event order,
+//! zone), heat maps from the heat deposits, and add each block to the run. Records are taken
+//! photon by photon, in event order,
 //! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
 //! the collecting thread in batch order.
 
@@ -18,7 +19,8 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mu
     assert_eq!(exits.order.len(), exits.len(), "records ordered by photon");
     let k = exits.block_photons;
     debug_assert_eq!(exits.first_photon % k, 0, "batches start on a block");
-    let mut next = 0;
+    assert_eq!(exits.heat.order.len(), exits.heat.len(), "deposits ordered");
+    let (mut next, mut next_heat) = (0, 0);
     for b in 0..exits.blocks() {
         let photons = b as u64 * k..((b as u64 + 1) * k).min(exits.photons);
         block.reset();
@@ -28,6 +30,13 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mu
         {
             bin_record(exits, exits.order[next] as usize, scene, block);
             next += 1;
+        }
+        let heat = &exits.heat;
+        while next_heat < heat.len()
+            && (heat.photon[heat.order[next_heat] as usize] as u64) < photons.end
+        {
+            bin_heat(exits, heat.order[next_heat] as usize, scene, block);
+            next_heat += 1;
         }
         close_block(exits, b, photons, scene, block);
         run.add_block(block);
@@ -94,6 +103,24 @@ fn bin_record(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally
                     }
                     _ => {}
                 }
+            }
+        }
+    }
+}
+
+/// Bin heat deposit `r` of `exits` into the heat maps of its body: its voxel's cell and the
+/// map's total (adds; a deposit beyond a map's radius is off that map).
+fn bin_heat(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally) {
+    let heat = &exits.heat;
+    for d in &scene.layout.detectors {
+        if let DetectorSpec::HeatMap { body, grid } = d.spec {
+            if heat.region[r] != body + 1 {
+                continue;
+            }
+            if let Some(v) = grid.voxel_of(heat.pos[r]) {
+                let first = d.first_block * tally.bins;
+                tally.add_cell(first + v, heat.heat_w[r]);
+                tally.add_cell(first + grid.total_cell(), heat.heat_w[r]);
             }
         }
     }

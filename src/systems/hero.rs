@@ -97,14 +97,14 @@ fn reweight(batch: &mut PhotonBatch, i: usize, f: &[f64], ledger: &mut BatchLedg
 }
 
 /// Lane m's analog weight changes by `h[m]`: the weight keeps sum q h, the rest is booked to
-/// `term`. Returns whether anything is left.
+/// `term` and returned (W); the packet dies if nothing is left.
 fn scale(
     batch: &mut PhotonBatch,
     i: usize,
     h: &[f64],
     term: LedgerTerm,
     ledger: &mut BatchLedger,
-) -> bool {
+) -> f64 {
     let (_, q, _) = batch.hero.rows_mut(i);
     let mut kept = 0.0;
     for m in 0..h.len() {
@@ -112,18 +112,19 @@ fn scale(
         kept += q[m];
     }
     let w = batch.weight[i];
-    ledger[term] += w * (1.0 - kept);
+    let booked = w * (1.0 - kept);
+    ledger[term] += booked;
     if !(kept > 0.0) {
         batch.weight[i] = 0.0;
         batch.fate[i] = Fate::Dead;
-        return false;
+        return booked;
     }
     for x in q.iter_mut() {
         *x /= kept;
     }
     batch.weight[i] = w * kept;
     refresh_row(batch, i);
-    true
+    booked
 }
 
 /// The spectrum row from the lanes: zero everywhere but the lanes' bins, which hold their
@@ -209,8 +210,9 @@ fn reemits(m: &crate::medium::Medium, k: usize) -> bool {
 
 /// The collision of hero packet `i`: the hero's analog game picks the outcome (scatter with
 /// a_k, re-emit with b_k where the phosphor re-emits, else absorption); every lane's path
-/// density takes its own probability of that outcome; then roulette.
-pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
+/// density takes its own probability of that outcome; then roulette. Returns the heat
+/// deposited at the collision point, W (booked too).
+pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) -> f64 {
     ledger[LedgerTerm::Collisions] += 1.0;
     let m = &scene.media[batch.region[i] as usize];
     let l = batch.hero.lanes;
@@ -227,6 +229,7 @@ pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut Ba
     };
     let u = batch.rng[i].uniform();
     let mut f = [1.0; MAX_LANES];
+    let mut heat_w = 0.0;
     let incoming = batch.dir[i];
     if u < a(0) {
         // the scattered fraction and, with per-bin lobes, the direction's density
@@ -246,8 +249,10 @@ pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut Ba
             *x = b(m_) / b(0);
         }
         reweight(batch, i, &f[..l], ledger);
-        if !reemit(batch, i, scene, &bins[..l], ledger) {
-            return;
+        heat_w = reemit(batch, i, scene, &bins[..l], ledger);
+        // a dead packet needs no direction
+        if batch.fate[i] == Fate::Dead {
+            return heat_w;
         }
         batch.dir[i] = sample_isotropic(&mut batch.rng[i]);
     } else {
@@ -256,29 +261,31 @@ pub fn collide(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut Ba
             *x = absorbed(m_) / absorbed(0);
         }
         reweight(batch, i, &f[..l], ledger);
-        ledger[LedgerTerm::Heat] += batch.weight[i];
+        heat_w = batch.weight[i];
+        ledger[LedgerTerm::Heat] += heat_w;
         batch.weight[i] = 0.0;
         batch.fate[i] = Fate::Dead;
-        return;
+        return heat_w;
     }
     if batch.fate[i] == Fate::Dead {
-        return;
+        return heat_w;
     }
     batch.scatters[i] += 1;
     after_event(batch, i, &scene.run, ledger);
+    heat_w
 }
 
 /// Re-emission: one uniform, rotated per lane as at emission, picks each lane's emission bin
 /// from its own yield row (by inverse CDF); each lane's analog weight takes QY_k
-/// lambda_k / lambda_j, the rest is heat. A lane whose bin does not re-emit has no density
-/// left (its share is already zero) and keeps its bin. Returns whether anything is left.
+/// lambda_k / lambda_j, the rest is heat (returned, W). A lane whose bin does not re-emit
+/// has no density left (its share is already zero) and keeps its bin.
 fn reemit(
     batch: &mut PhotonBatch,
     i: usize,
     scene: &Scene,
     bins: &[u16],
     ledger: &mut BatchLedger,
-) -> bool {
+) -> f64 {
     let m = &scene.media[batch.region[i] as usize];
     let fl = m.fluorescence.as_ref().expect("the hero re-emits");
     let l = bins.len();

@@ -12,7 +12,7 @@ use crate::fluorescence::YieldMatrix;
 use crate::geometry::sampling::sample_isotropic;
 use crate::medium::Medium;
 use crate::photon::exits::BatchLedger;
-use crate::photon::{Fate, PhotonBatch};
+use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::spectrum::kernels::{dot, dot3, scale_by};
 use crate::tally::LedgerTerm;
@@ -25,25 +25,42 @@ enum Outcome {
     Absorbed,
 }
 
-/// Scatter or re-emit every collided photon (`ledgers`: the batch's ledger per photon).
+/// Scatter or re-emit every collided photon (`exits`: the batch's ledger per photon and
+/// its heat deposits).
 pub fn interact(
     batch: &mut PhotonBatch,
     scene: &Scene,
-    ledgers: &mut [BatchLedger],
+    exits: &mut ExitBatch,
     scratch: &mut Vec<f64>,
 ) {
     scratch.resize(batch.bins, 0.0);
     for i in 0..batch.len() {
         if batch.fate[i] == Fate::Collided {
-            let ledger = &mut ledgers[batch.photon[i] as usize];
-            collide(batch, i, scene, ledger, scratch);
+            collide_into(batch, i, scene, exits, scratch);
         }
+    }
+}
+
+/// The collision of photon `i`, booked in its ledger in `exits`; where the scene has a heat
+/// map, the heat it deposits is recorded with the collision point (both engines call this).
+#[inline]
+pub fn collide_into(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    exits: &mut ExitBatch,
+    scratch: &mut [f64],
+) {
+    let (tag, pos, region) = (batch.photon[i], batch.pos[i], batch.region[i]);
+    let heat_w = collide(batch, i, scene, &mut exits.ledgers[tag as usize], scratch);
+    if scene.layout.records_heat && heat_w != 0.0 {
+        exits.heat.push(tag, pos, region, heat_w);
     }
 }
 
 /// The collision of photon `i`: choose the outcome by the estimator, give the survivor its
 /// new direction, then play roulette; booked in the photon's `ledger` (`scratch` holds
-/// `bins` values).
+/// `bins` values). Returns the heat it deposited at the collision point, W (booked too).
 #[inline]
 pub fn collide(
     batch: &mut PhotonBatch,
@@ -51,23 +68,24 @@ pub fn collide(
     scene: &Scene,
     ledger: &mut BatchLedger,
     scratch: &mut [f64],
-) {
+) -> f64 {
     if scene.run.estimator == Estimator::Hero {
         return super::hero::collide(batch, i, scene, ledger);
     }
     ledger[LedgerTerm::Collisions] += 1.0;
     let m = &scene.media[batch.region[i] as usize];
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    let outcome = if mono {
-        analog_outcome(batch, i, scene, m, ledger)
+    let (outcome, heat_w) = if mono {
+        analog_outcome(batch, i, scene, m)
     } else {
-        split_outcome(batch, i, m, ledger, scratch)
+        split_outcome(batch, i, m, scratch)
     };
+    ledger[LedgerTerm::Heat] += heat_w;
     batch.dir[i] = match outcome {
         Outcome::Absorbed => {
             batch.weight[i] = 0.0;
             batch.fate[i] = Fate::Dead;
-            return;
+            return heat_w;
         }
         Outcome::Scattered if mono => {
             let k = batch.bin[i] as usize;
@@ -79,67 +97,52 @@ pub fn collide(
     };
     batch.scatters[i] += 1;
     after_event(batch, i, &scene.run, ledger);
+    heat_w
 }
 
 /// Monochromatic estimator: scatter with the bin's scattering albedo, fluoresce with its
-/// phosphor albedo (where the phosphor re-emits), else be absorbed.
-fn analog_outcome(
-    batch: &mut PhotonBatch,
-    i: usize,
-    scene: &Scene,
-    m: &Medium,
-    ledger: &mut BatchLedger,
-) -> Outcome {
+/// phosphor albedo (where the phosphor re-emits), else be absorbed; with the heat (W).
+fn analog_outcome(batch: &mut PhotonBatch, i: usize, scene: &Scene, m: &Medium) -> (Outcome, f64) {
     let k = batch.bin[i] as usize;
     let u = batch.rng[i].uniform();
     let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
     if u < a {
-        return Outcome::Scattered;
+        return (Outcome::Scattered, 0.0);
     }
     match m.fluorescence.as_ref() {
         Some(fl) if u < a + b && fl.quantum_yield[k] > 0.0 => {
-            fluoresce_in_bin(batch, i, scene, fl, ledger);
-            Outcome::Fluoresced
+            (Outcome::Fluoresced, fluoresce_in_bin(batch, i, scene, fl))
         }
-        _ => {
-            ledger[LedgerTerm::Heat] += batch.weight[i];
-            Outcome::Absorbed
-        }
+        _ => (Outcome::Absorbed, batch.weight[i]),
     }
 }
 
 /// Monochromatic re-emission: a new bin from the yield row; the weight keeps QY times the
-/// Stokes ratio, the rest is heat.
-fn fluoresce_in_bin(
-    batch: &mut PhotonBatch,
-    i: usize,
-    scene: &Scene,
-    fl: &YieldMatrix,
-    ledger: &mut BatchLedger,
-) {
+/// Stokes ratio, the rest is heat (returned, W).
+fn fluoresce_in_bin(batch: &mut PhotonBatch, i: usize, scene: &Scene, fl: &YieldMatrix) -> f64 {
     let nb = batch.bins;
     let k = batch.bin[i] as usize;
     let j = fl.sample_emission_bin(k, batch.rng[i].uniform());
     let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
     let w = batch.weight[i];
-    ledger[LedgerTerm::Heat] += w * (1.0 - factor);
     batch.weight[i] = w * factor;
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     row[k] = 0.0;
     row[j] = 1.0;
     batch.bin[i] = j as u16;
+    w * (1.0 - factor)
 }
 
 /// Polychromatic estimator: of the row's power S = s.a scatters, s.b is absorbed by grains
 /// and F = s.(b E) of it re-emitted, s.c is absorbed by the binder. The packet keeps S + F
-/// (the rest is heat) and becomes the scattered or the re-emitted spectrum in proportion.
+/// (the rest is heat, returned in W) and becomes the scattered or the re-emitted spectrum in
+/// proportion.
 fn split_outcome(
     batch: &mut PhotonBatch,
     i: usize,
     m: &Medium,
-    ledger: &mut BatchLedger,
     scratch: &mut [f64],
-) -> Outcome {
+) -> (Outcome, f64) {
     let nb = batch.bins;
     let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
     let (s_pow, a_pow, c_pow) = dot3(row, &m.scatter_albedo, &m.phosphor_albedo, &m.binder_albedo);
@@ -148,22 +151,22 @@ fn split_outcome(
         .as_ref()
         .map_or(0.0, |_| dot(row, &m.reemitted_albedo));
     let w = batch.weight[i];
-    ledger[LedgerTerm::Heat] += w * (a_pow - f_pow + c_pow);
+    let heat_w = w * (a_pow - f_pow + c_pow);
     let kept = s_pow + f_pow;
     if !(kept > 0.0) {
-        return Outcome::Absorbed;
+        return (Outcome::Absorbed, heat_w);
     }
     batch.weight[i] = w * kept;
     if batch.rng[i].uniform() * kept < s_pow {
         scale_by(row, &m.scatter_albedo, 1.0 / s_pow);
-        Outcome::Scattered
+        (Outcome::Scattered, heat_w)
     } else {
         let fl = m
             .fluorescence
             .as_ref()
             .expect("f_pow > 0 needs fluorescence");
         reemit_spectrum(row, m, fl, f_pow, scratch);
-        Outcome::Fluoresced
+        (Outcome::Fluoresced, heat_w)
     }
 }
 
@@ -251,6 +254,13 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         ))
     }
 
+    /// Exits with one ledger row, which every test photon books into.
+    fn one_ledger(scene: &Scene) -> ExitBatch {
+        let mut exits = ExitBatch::default();
+        exits.reset(scene.grid.bins, 0, 1, 1);
+        exits
+    }
+
     /// `n` collided photons in bin `k` inside the slab.
     fn collided(scene: &Scene, k: usize, n: usize, seed: u64) -> PhotonBatch {
         let mut b = PhotonBatch::new(scene.grid.bins);
@@ -281,13 +291,7 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         for (t, k) in [2usize, 6].into_iter().enumerate() {
             let n = 100_000;
             let mut b = collided(&scene, k, n, 40 + t as u64);
-            let mut ledger = BatchLedger::default();
-            interact(
-                &mut b,
-                &scene,
-                std::slice::from_mut(&mut ledger),
-                &mut Vec::new(),
-            );
+            interact(&mut b, &scene, &mut one_ledger(&scene), &mut Vec::new());
             for i in 0..n {
                 let j = b.bin[i] as usize;
                 // weight times QY lambda_k / lambda_j, exactly (Stokes)
@@ -318,13 +322,9 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         let nb = scene.grid.bins;
         let k = 3;
         let mut b = collided(&scene, k, 100, 50);
-        let mut ledger = BatchLedger::default();
-        interact(
-            &mut b,
-            &scene,
-            std::slice::from_mut(&mut ledger),
-            &mut Vec::new(),
-        );
+        let mut exits = one_ledger(&scene);
+        interact(&mut b, &scene, &mut exits, &mut Vec::new());
+        let ledger = exits.ledgers[0];
         let e = fl.energy_total[k];
         for i in 0..b.len() {
             assert!((b.weight[i] - e).abs() < 1e-14);

@@ -1,6 +1,7 @@
 //! Where each detector's cells live in the flat tally array. Every cell group ("block") is
 //! one spectrum of `bins` values, so detectors are spectral everywhere.
 
+pub use super::heat_grid::HeatGrid;
 use crate::geometry::Face;
 use serde::Serialize;
 
@@ -45,6 +46,9 @@ pub enum DetectorSpec {
         ies: bool,
         ldt: bool,
     },
+    /// Heat deposited in `body`'s volume, W per voxel of an (r, z) grid (`HeatGrid`):
+    /// cells packed one per voxel, then the map's total.
+    HeatMap { body: u16, grid: HeatGrid },
     /// Spectra leaving each of the six faces of box `body` (whose sides lie at x0, x1, y0,
     /// y1 mm), direct and diffuse apart: block `2 f + diffuse` for face f of `BOX_FACES`.
     BoxFaces {
@@ -171,7 +175,8 @@ impl DetectorSpec {
         }
     }
 
-    pub fn blocks(&self) -> usize {
+    /// Tally blocks of `bins` cells the detector takes.
+    pub fn blocks(&self, bins: usize) -> usize {
         match *self {
             DetectorSpec::SurfaceMap { .. } => self.map_grid().expect("a map").pixels(),
             DetectorSpec::SurfaceSpectrum { .. } => 1,
@@ -179,6 +184,15 @@ impl DetectorSpec {
             DetectorSpec::EscapeHemisphere { .. } => 2,
             DetectorSpec::BoxFaces { .. } => 2 * BOX_FACES.len(),
             DetectorSpec::FarField { .. } => self.far_field_grid().expect("far field").cells(),
+            DetectorSpec::HeatMap { grid, .. } => grid.blocks(bins),
+        }
+    }
+
+    /// A heat map's voxel grid.
+    pub fn heat_grid(&self) -> Option<HeatGrid> {
+        match *self {
+            DetectorSpec::HeatMap { grid, .. } => Some(grid),
+            _ => None,
         }
     }
 
@@ -210,6 +224,10 @@ pub struct TallyLayout {
     pub bins: usize,
     pub detectors: Vec<DetectorSlot>,
     pub blocks: usize,
+    /// Whether any detector is a heat map: only then do collisions record where they
+    /// deposit heat.
+    #[serde(skip)]
+    pub records_heat: bool,
 }
 
 impl TallyLayout {
@@ -218,7 +236,7 @@ impl TallyLayout {
         let detectors = detectors
             .into_iter()
             .map(|(name, spec)| {
-                let blocks = spec.blocks();
+                let blocks = spec.blocks(bins);
                 let slot = DetectorSlot {
                     name,
                     spec,
@@ -228,11 +246,15 @@ impl TallyLayout {
                 next += blocks;
                 slot
             })
-            .collect();
+            .collect::<Vec<DetectorSlot>>();
+        let records_heat = detectors
+            .iter()
+            .any(|d| matches!(d.spec, DetectorSpec::HeatMap { .. }));
         Self {
             bins,
             detectors,
             blocks: next,
+            records_heat,
         }
     }
 

@@ -78,6 +78,18 @@ impl BatchTally {
         }
     }
 
+    /// Add `value` into cell `cell` of the flat array (a detector whose cells are not
+    /// spectra: a heat map's voxels).
+    #[inline]
+    pub fn add_cell(&mut self, cell: usize, value: f64) {
+        let block = cell / self.bins;
+        if !self.is_touched[block] {
+            self.is_touched[block] = true;
+            self.touched.push(block as u32);
+        }
+        self.cells[cell] += value;
+    }
+
     /// Zero what was touched, ready for the next block.
     pub fn reset(&mut self) {
         for &b in &self.touched {

@@ -228,7 +228,10 @@ pub fn compare(case: &str, a: &Arm, b: &Arm, max_abs_z: f64) -> Vec<Check> {
             DetectorSpec::BoxFaces { .. } => spectra.push((d.name.clone(), blocks)),
             // maps and far fields: pixels (directions) x bins are too thin to compare cell by cell; their totals are
             // figures
-            DetectorSpec::SurfaceMap { .. } | DetectorSpec::FarField { .. } => {}
+            // heat maps: voxels, not spectra (their total is compared as the ledger's heat)
+            DetectorSpec::SurfaceMap { .. }
+            | DetectorSpec::FarField { .. }
+            | DetectorSpec::HeatMap { .. } => {}
         }
     }
     for (name, blocks) in spectra {

@@ -29,6 +29,10 @@ pub fn figures(layout: &TallyLayout) -> FigureSet {
     figures.add("escaped_direct", std::iter::once(BLOCK_ESCAPED_DIRECT));
     figures.add("emitted", std::iter::once(BLOCK_EMITTED));
     for d in &layout.detectors {
+        // a heat map's cells are voxels, not spectra: no power or colour figure
+        if d.spec.heat_grid().is_some() {
+            continue;
+        }
         figures.add(&d.name, d.first_block..d.first_block + d.blocks);
         if let DetectorSpec::EscapeAngle { bins } = d.spec {
             for a in 0..bins {
@@ -114,7 +118,7 @@ impl From<config::Hemisphere> for Hemisphere {
 }
 
 /// The body a surface detector names, with its index.
-fn body_of<'a>(
+pub(super) fn body_of<'a>(
     p: &str,
     d: &DetectorConfig,
     bodies: &'a [Body],
@@ -275,7 +279,9 @@ fn far_field_fields_only_there(p: &str, d: &DetectorConfig) -> Result<(), FieldE
 
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
     far_field_fields_only_there(p, d)?;
+    super::heat_map::heat_map_fields_only_there(p, d)?;
     Ok(match d.kind {
+        DetectorKind::HeatMap => super::heat_map::heat_map(p, d, bodies)?,
         DetectorKind::FarField => far_field(p, d)?,
         DetectorKind::SurfaceMap => surface_map(p, d, bodies)?,
         DetectorKind::SurfaceSpectrum => {

@@ -9,6 +9,7 @@ mod bodies;
 mod colour;
 mod detectors;
 mod grid;
+mod heat_map;
 mod memory;
 mod sources;
 mod surfaces;

@@ -1,0 +1,71 @@
+//! Where heat is deposited: one record per collision that turned power into heat (binder
+//! and grain absorption not re-emitted, Stokes loss, quantum-yield loss), written by the
+//! interaction stage only when the scene has a heat map, and binned by detection photon by
+//! photon, as exits are (docs/model.md, "Heat deposition").
+
+use glam::DVec3;
+
+/// A batch's heat deposits, columns by record.
+#[derive(Clone, Debug, Default)]
+pub struct HeatDeposits {
+    /// The photon (index in the batch, or lane tag while staged) each deposit belongs to.
+    pub photon: Vec<u32>,
+    /// The collision point, mm.
+    pub pos: Vec<DVec3>,
+    /// The region (medium) the collision was in: 0 the world, `i + 1` body `i`.
+    pub region: Vec<u16>,
+    /// Heat deposited, W (the packet weight already folded in).
+    pub heat_w: Vec<f64>,
+    /// Record indices sorted by photon, records of one photon in event order.
+    pub order: Vec<u32>,
+}
+
+impl HeatDeposits {
+    pub fn clear(&mut self) {
+        self.photon.clear();
+        self.pos.clear();
+        self.region.clear();
+        self.heat_w.clear();
+        self.order.clear();
+    }
+
+    pub fn len(&self) -> usize {
+        self.photon.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.photon.is_empty()
+    }
+
+    #[inline]
+    pub fn push(&mut self, photon: u32, pos: DVec3, region: u16, heat_w: f64) {
+        self.photon.push(photon);
+        self.pos.push(pos);
+        self.region.push(region);
+        self.heat_w.push(heat_w);
+    }
+
+    /// Sort the records of a batch of `photons` photons by photon (stable).
+    pub fn order_by_photon(&mut self, photons: usize) {
+        order_by_photon(&self.photon, photons, &mut self.order);
+    }
+}
+
+/// Record indices of `photon` (each record's photon, below `photons`) sorted by photon, in
+/// record order within a photon: a stable counting sort into `order`.
+pub fn order_by_photon(photon: &[u32], photons: usize, order: &mut Vec<u32>) {
+    let mut start = vec![0u32; photons + 1];
+    for &p in photon {
+        start[p as usize + 1] += 1;
+    }
+    for j in 1..start.len() {
+        start[j] += start[j - 1];
+    }
+    order.clear();
+    order.resize(photon.len(), 0);
+    for (r, &p) in photon.iter().enumerate() {
+        let slot = &mut start[p as usize];
+        order[*slot as usize] = r as u32;
+        *slot += 1;
+    }
+}
