@@ -381,7 +381,9 @@ mod tests {
         let led = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/led_white.toml");
         // 12 batches, the last one partial, so batches overlap in the lanes and one is short;
         // a heat map, so that collisions record their deposits
-        let text = std::fs::read_to_string(&led).unwrap().replace("\"data/", "\"@CONFIGS@/data/")
+        let text = std::fs::read_to_string(&led)
+            .unwrap()
+            .replace("\"data/", "\"@CONFIGS@/data/")
             + "[detector.heat]\nkind = \"heat_map\"\nbody = \"cap\"\n";
         let text = text
             .replace("photons = 200000", "photons = 3000")

@@ -44,9 +44,12 @@ pub fn trace_batch_scalar(
         emit(photon, scene, g..g + 1, weight_w, exits);
         loop {
             match photon.fate[0] {
-                Fate::Propagating => {
-                    hop(photon, 0, scene, &mut exits.ledgers[photon.photon[0] as usize])
-                }
+                Fate::Propagating => hop(
+                    photon,
+                    0,
+                    scene,
+                    &mut exits.ledgers[photon.photon[0] as usize],
+                ),
                 Fate::Collided => collide_into(photon, 0, scene, exits, scratch),
                 Fate::AtInterface => cross(photon, 0, scene, exits),
                 Fate::Dead => break,

@@ -148,7 +148,11 @@ impl HeatDensity {
         write_scalar_map_on_axes(
             &grid,
             &values,
-            (&title, "heat density (W/mm^3)", ("r from the axis (mm)", "z (mm)")),
+            (
+                &title,
+                "heat density (W/mm^3)",
+                ("r from the axis (mm)", "z (mm)"),
+            ),
             (Palette::Viridis, false),
             path,
         )

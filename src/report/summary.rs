@@ -255,7 +255,12 @@ pub fn summarise_with(
     let n = scene.run.photons.max(1) as f64;
     let mut detectors = BTreeMap::new();
     // heat maps have no figure: their cells are voxels (in `heat_map` below)
-    for d in scene.layout.detectors.iter().filter(|d| d.spec.heat_grid().is_none()) {
+    for d in scene
+        .layout
+        .detectors
+        .iter()
+        .filter(|d| d.spec.heat_grid().is_none())
+    {
         let f = scene
             .figures
             .index(&d.name)
@@ -382,7 +387,12 @@ pub fn summarise_with(
             .layout
             .detectors
             .iter()
-            .filter_map(|d| Some((d.name.clone(), super::heat_map::heat_density(t, d)?.figures(t))))
+            .filter_map(|d| {
+                Some((
+                    d.name.clone(),
+                    super::heat_map::heat_density(t, d)?.figures(t),
+                ))
+            })
             .collect(),
         segments_per_photon: t.ledger_value(LedgerTerm::Segments) / n,
         interactions_per_photon: t.ledger_value(LedgerTerm::Collisions) / n,

@@ -68,10 +68,7 @@ impl HeatGrid {
     pub fn centre_mm(&self, v: usize) -> (f64, f64) {
         let (ir, iz) = (v % self.nr, v / self.nr);
         let (dr, dz) = self.pitch_mm();
-        (
-            (ir as f64 + 0.5) * dr,
-            self.z0_mm + (iz as f64 + 0.5) * dz,
-        )
+        ((ir as f64 + 0.5) * dr, self.z0_mm + (iz as f64 + 0.5) * dz)
     }
 
     /// Volume of voxel `v` (mm^3): its annulus times its depth step.

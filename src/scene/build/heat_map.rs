@@ -40,25 +40,29 @@ pub fn heat_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<Detector
             z1,
         } => ([cx, cy], Some(radius), z0, z1),
         Shape::Slab { z0, z1 } => ([0.0, 0.0], None, z0, z1),
-        Shape::Box { .. } => {
-            return fail(
-                format!("{p}.body"),
-                format!(
-                    "= '{}': a heat map's rings need a cylinder or a slab (a box's corners cut them)",
-                    b.name
-                ),
-            )
-        }
+        Shape::Box { .. } => return fail(
+            format!("{p}.body"),
+            format!(
+                "= '{}': a heat map's rings need a cylinder or a slab (a box's corners cut them)",
+                b.name
+            ),
+        ),
     };
     if !(z0.is_finite() && z1.is_finite()) {
         return fail(
             format!("{p}.body"),
-            format!("= '{}': a semi-infinite slab has no finite depth to map", b.name),
+            format!(
+                "= '{}': a semi-infinite slab has no finite depth to map",
+                b.name
+            ),
         );
     }
     let r_max_mm = match (d.radius_mm, r_body) {
         (Some(r), Some(rb)) if !(r > 0.0 && r <= rb) => {
-            return fail(rf, format!("= {r}: must be in (0, {rb}] (the cylinder's radius)"));
+            return fail(
+                rf,
+                format!("= {r}: must be in (0, {rb}] (the cylinder's radius)"),
+            );
         }
         (Some(r), None) if !(r > 0.0 && r.is_finite()) => {
             return fail(rf, format!("= {r}: must be a positive number of mm"));
@@ -157,16 +161,27 @@ nz = 3
     fn bad_heat_maps_are_refused_naming_the_field() {
         let cases = [
             ("nr = 10", "nr = 0", "detector.heat.nr"),
-            ("nz = 3", "nz = 3\nradius_mm = 2.0", "detector.heat.radius_mm"),
+            (
+                "nz = 3",
+                "nz = 3\nradius_mm = 2.0",
+                "detector.heat.radius_mm",
+            ),
             ("nz = 3", "nz = 3\nface = \"top\"", "detector.heat.face"),
-            ("shape = \"cylinder\"", "shape = \"box\"\nsize_mm = [1.0, 1.0]", "detector.heat.body"),
+            (
+                "shape = \"cylinder\"",
+                "shape = \"box\"\nsize_mm = [1.0, 1.0]",
+                "detector.heat.body",
+            ),
         ];
         for (from, to, field) in cases {
             let text = SCENE.replace(from, to);
             let dir = tempfile::tempdir().unwrap();
             let path = dir.path().join("s.toml");
             std::fs::write(&path, text).unwrap();
-            let err = crate::scene::load(&path, &[]).err().expect("refused").to_string();
+            let err = crate::scene::load(&path, &[])
+                .err()
+                .expect("refused")
+                .to_string();
             assert!(err.contains(field), "{field}: {err}");
         }
     }
