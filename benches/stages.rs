@@ -35,7 +35,7 @@ fn batches(scene: &Scene, steps: usize) -> (PhotonBatch, ExitBatch) {
     let mut scratch = Vec::new();
     for _ in 0..steps {
         transport(&mut b, scene, &mut exits.ledgers);
-        interact(&mut b, scene, &mut exits.ledgers, &mut scratch);
+        interact(&mut b, scene, &mut exits, &mut scratch);
         refract(&mut b, scene, &mut exits);
         b.compact();
     }
@@ -86,7 +86,7 @@ fn stages(c: &mut Criterion) {
         let mut scratch = Vec::new();
         bch.iter_batched(
             || (collided.clone(), fresh_exits(nb)),
-            |(mut b, mut e)| interact(&mut b, &scene, &mut e.ledgers, &mut scratch),
+            |(mut b, mut e)| interact(&mut b, &scene, &mut e, &mut scratch),
             BatchSize::LargeInput,
         )
     });

@@ -164,7 +164,7 @@ fn re_emission_is_isotropic() {
     let mut exits = ExitBatch::default();
     exits.reset(nb, 0, n as u64, 256);
     let mut scratch = Vec::new();
-    fluoray::systems::interact::interact(&mut batch, &scene, &mut exits.ledgers, &mut scratch);
+    fluoray::systems::interact::interact(&mut batch, &scene, &mut exits, &mut scratch);
     let edges: Vec<f64> = (0..=20).map(|i| -1.0 + 0.1 * i as f64).collect();
     let cos = fluoray::stats::chi2::histogram(batch.dir.iter().map(|d| d.z), &edges);
     let phi_edges: Vec<f64> = (0..=20)

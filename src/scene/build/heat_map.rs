@@ -40,13 +40,15 @@ pub fn heat_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<Detector
             z1,
         } => ([cx, cy], Some(radius), z0, z1),
         Shape::Slab { z0, z1 } => ([0.0, 0.0], None, z0, z1),
-        Shape::Box { .. } => return fail(
-            format!("{p}.body"),
-            format!(
+        Shape::Box { .. } => {
+            return fail(
+                format!("{p}.body"),
+                format!(
                 "= '{}': a heat map's rings need a cylinder or a slab (a box's corners cut them)",
                 b.name
             ),
-        ),
+            )
+        }
     };
     if !(z0.is_finite() && z1.is_finite()) {
         return fail(
