@@ -5,49 +5,62 @@
 
 use glam::DVec3;
 
-/// A batch's heat deposits, columns by record.
+/// One deposit. A record is one push (not one per column): the interaction stage writes
+/// one per absorbing collision, and detection reads them in photon order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatDeposit {
+    /// The photon (index in the batch, or lane tag while staged).
+    pub photon: u32,
+    /// The region (medium) of the collision: 0 the world, `i + 1` body `i`.
+    pub region: u16,
+    /// The collision point, mm.
+    pub pos: DVec3,
+    /// Heat deposited, W (the packet weight already folded in).
+    pub heat_w: f64,
+}
+
+/// A batch's heat deposits.
 #[derive(Clone, Debug, Default)]
 pub struct HeatDeposits {
-    /// The photon (index in the batch, or lane tag while staged) each deposit belongs to.
-    pub photon: Vec<u32>,
-    /// The collision point, mm.
-    pub pos: Vec<DVec3>,
-    /// The region (medium) the collision was in: 0 the world, `i + 1` body `i`.
-    pub region: Vec<u16>,
-    /// Heat deposited, W (the packet weight already folded in).
-    pub heat_w: Vec<f64>,
+    pub records: Vec<HeatDeposit>,
     /// Record indices sorted by photon, records of one photon in event order.
     pub order: Vec<u32>,
 }
 
 impl HeatDeposits {
     pub fn clear(&mut self) {
-        self.photon.clear();
-        self.pos.clear();
-        self.region.clear();
-        self.heat_w.clear();
+        self.records.clear();
         self.order.clear();
     }
 
     pub fn len(&self) -> usize {
-        self.photon.len()
+        self.records.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.photon.is_empty()
+        self.records.is_empty()
     }
 
     #[inline]
     pub fn push(&mut self, photon: u32, pos: DVec3, region: u16, heat_w: f64) {
-        self.photon.push(photon);
-        self.pos.push(pos);
-        self.region.push(region);
-        self.heat_w.push(heat_w);
+        self.records.push(HeatDeposit {
+            photon,
+            region,
+            pos,
+            heat_w,
+        });
+    }
+
+    /// The deposit `order[k]`: the k-th in photon order.
+    #[inline]
+    pub fn in_order(&self, k: usize) -> &HeatDeposit {
+        &self.records[self.order[k] as usize]
     }
 
     /// Sort the records of a batch of `photons` photons by photon (stable).
     pub fn order_by_photon(&mut self, photons: usize) {
-        order_by_photon(&self.photon, photons, &mut self.order);
+        let photon: Vec<u32> = self.records.iter().map(|d| d.photon).collect();
+        order_by_photon(&photon, photons, &mut self.order);
     }
 }
 

@@ -271,16 +271,15 @@ impl<'s> Lanes<'s> {
         s.dir.clear();
         s.diffuse.clear();
         s.power.clear();
-        let h = &mut s.heat;
-        for i in 0..h.len() {
-            let tag = h.photon[i] as usize;
+        for d in &s.heat.records {
+            let tag = d.photon as usize;
             let r = tag / bs;
             let f = self.flights[r].as_mut().expect("deposit's batch in flight");
-            f.exits
-                .heat
-                .push((tag - r * bs) as u32, h.pos[i], h.region[i], h.heat_w[i]);
+            let mut mine = *d;
+            mine.photon = (tag - r * bs) as u32;
+            f.exits.heat.records.push(mine);
         }
-        h.clear();
+        s.heat.clear();
     }
 }
 
@@ -366,12 +365,11 @@ mod tests {
 
     /// The heat deposits of `e` in photon order, as bits: photon, position, region, heat.
     fn deposits(e: &ExitBatch) -> Vec<(u32, [u64; 3], u16, u64)> {
-        let h = &e.heat;
-        (h.order.iter().map(|&r| r as usize))
-            .map(|r| {
-                let p = h.pos[r];
-                let bits = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
-                (h.photon[r], bits, h.region[r], h.heat_w[r].to_bits())
+        (0..e.heat.len())
+            .map(|k| {
+                let d = e.heat.in_order(k);
+                let bits = [d.pos.x.to_bits(), d.pos.y.to_bits(), d.pos.z.to_bits()];
+                (d.photon, bits, d.region, d.heat_w.to_bits())
             })
             .collect()
     }

@@ -6,12 +6,13 @@
 //! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
 //! the collecting thread in batch order.
 
+use crate::photon::heat::HeatDeposit;
 use crate::photon::{ExitBatch, ExitKind};
 use crate::scene::Scene;
 use crate::tally::layout::{
     box_face_index, Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT,
 };
-use crate::tally::{BatchTally, DetectorSpec, RunTally, COMPONENTS};
+use crate::tally::{BatchTally, DetectorSpec, HeatGrid, RunTally, COMPONENTS};
 
 /// Bin a whole batch (its records ordered by `ExitBatch::order_by_photon`) block by block
 /// into `block` and add each block to `run`; then record the batch as done.
@@ -20,6 +21,7 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mu
     let k = exits.block_photons;
     debug_assert_eq!(exits.first_photon % k, 0, "batches start on a block");
     assert_eq!(exits.heat.order.len(), exits.heat.len(), "deposits ordered");
+    let heat_maps = heat_maps(scene, block.bins);
     let (mut next, mut next_heat) = (0, 0);
     for b in 0..exits.blocks() {
         let photons = b as u64 * k..((b as u64 + 1) * k).min(exits.photons);
@@ -32,10 +34,8 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mu
             next += 1;
         }
         let heat = &exits.heat;
-        while next_heat < heat.len()
-            && (heat.photon[heat.order[next_heat] as usize] as u64) < photons.end
-        {
-            bin_heat(exits, heat.order[next_heat] as usize, scene, block);
+        while next_heat < heat.len() && (heat.in_order(next_heat).photon as u64) < photons.end {
+            bin_heat(heat.in_order(next_heat), &heat_maps, block);
             next_heat += 1;
         }
         close_block(exits, b, photons, scene, block);
@@ -108,20 +108,29 @@ fn bin_record(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally
     }
 }
 
-/// Bin heat deposit `r` of `exits` into the heat maps of its body: its voxel's cell and the
-/// map's total (adds; a deposit beyond a map's radius is off that map).
-fn bin_heat(exits: &ExitBatch, r: usize, scene: &Scene, tally: &mut BatchTally) {
-    let heat = &exits.heat;
-    for d in &scene.layout.detectors {
-        if let DetectorSpec::HeatMap { body, grid } = d.spec {
-            if heat.region[r] != body + 1 {
-                continue;
-            }
-            if let Some(v) = grid.voxel_of(heat.pos[r]) {
-                let first = d.first_block * tally.bins;
-                tally.add_cell(first + v, heat.heat_w[r]);
-                tally.add_cell(first + grid.total_cell(), heat.heat_w[r]);
-            }
+/// A heat map as detection bins it: its body's region, its first cell and its grid.
+type HeatSlot = (u16, usize, HeatGrid);
+
+/// The scene's heat maps (none without one: nothing to allocate).
+fn heat_maps(scene: &Scene, bins: usize) -> Vec<HeatSlot> {
+    let maps = scene.layout.detectors.iter().filter_map(|d| match d.spec {
+        DetectorSpec::HeatMap { body, grid } => Some((body + 1, d.first_block * bins, grid)),
+        _ => None,
+    });
+    maps.collect()
+}
+
+/// Bin heat deposit `d` into the heat maps of its body: its voxel's cell and the map's
+/// total (adds; a deposit beyond a map's radius is off that map).
+#[inline]
+fn bin_heat(d: &HeatDeposit, maps: &[HeatSlot], tally: &mut BatchTally) {
+    for &(region, first, grid) in maps {
+        if d.region != region {
+            continue;
+        }
+        if let Some(v) = grid.voxel_of(d.pos) {
+            tally.add_cell(first + v, d.heat_w);
+            tally.add_cell(first + grid.total_cell(), d.heat_w);
         }
     }
 }

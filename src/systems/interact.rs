@@ -51,9 +51,15 @@ pub fn collide_into(
     exits: &mut ExitBatch,
     scratch: &mut [f64],
 ) {
-    let (tag, pos, region) = (batch.photon[i], batch.pos[i], batch.region[i]);
+    let tag = batch.photon[i];
+    if !scene.layout.records_heat {
+        collide(batch, i, scene, &mut exits.ledgers[tag as usize], scratch);
+        return;
+    }
+    // a collision moves nothing: the point before is the point of the deposit
+    let (pos, region) = (batch.pos[i], batch.region[i]);
     let heat_w = collide(batch, i, scene, &mut exits.ledgers[tag as usize], scratch);
-    if scene.layout.records_heat && heat_w != 0.0 {
+    if heat_w != 0.0 {
         exits.heat.push(tag, pos, region, heat_w);
     }
 }

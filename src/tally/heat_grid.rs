@@ -54,7 +54,9 @@ impl HeatGrid {
     /// the face's layer (a collision lies inside its body up to rounding).
     #[inline]
     pub fn voxel_of(&self, p: DVec3) -> Option<usize> {
-        let r = (p.x - self.axis_mm[0]).hypot(p.y - self.axis_mm[1]);
+        let (dx, dy) = (p.x - self.axis_mm[0], p.y - self.axis_mm[1]);
+        // no hypot: a cap's radius is far from overflow, and this runs per deposit
+        let r = (dx * dx + dy * dy).sqrt();
         if r > self.r_max_mm {
             return None;
         }
