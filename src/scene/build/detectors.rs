@@ -192,19 +192,11 @@ fn box_faces(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpe
             ),
         );
     };
-    let misplaced = [
-        ("face", d.face.is_some()),
-        ("nx", d.nx.is_some()),
-        ("ny", d.ny.is_some()),
-        ("bins", d.bins.is_some()),
-        ("hemisphere", d.hemisphere.is_some()),
-    ];
-    if let Some((field, _)) = misplaced.into_iter().find(|f| f.1) {
-        return fail(
-            format!("{p}.{field}"),
-            "does not apply to a box_faces detector (it watches every face)",
-        );
-    }
+    refuse_set_fields(
+        p,
+        &surface_fields(d),
+        "does not apply to a box_faces detector (it watches every face)",
+    )?;
     Ok(DetectorSpec::BoxFaces {
         body: bi,
         x0: min.x,
@@ -212,6 +204,18 @@ fn box_faces(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpe
         y0: min.y,
         y1: max.y,
     })
+}
+
+/// The surface and escape fields (face, map pixels, angle bins, hemisphere), with whether
+/// each is written: detectors of a whole body refuse them.
+pub(super) fn surface_fields(d: &DetectorConfig) -> [(&'static str, bool); 5] {
+    [
+        ("face", d.face.is_some()),
+        ("nx", d.nx.is_some()),
+        ("ny", d.ny.is_some()),
+        ("bins", d.bins.is_some()),
+        ("hemisphere", d.hemisphere.is_some()),
+    ]
 }
 
 /// The number of steps of `step_deg` in `span_deg`, refused unless it divides the span.
@@ -261,20 +265,28 @@ fn far_field(p: &str, d: &DetectorConfig) -> Result<DetectorSpec, FieldError> {
 
 /// Refuse the far_field fields on other kinds, where they would be silently ignored.
 fn far_field_fields_only_there(p: &str, d: &DetectorConfig) -> Result<(), FieldError> {
-    if d.kind == DetectorKind::FarField {
-        return Ok(());
-    }
-    for (name, set) in [
+    let fields = [
         ("polar_step_deg", d.polar_step_deg.is_some()),
         ("azimuth_step_deg", d.azimuth_step_deg.is_some()),
         ("ies", d.ies.is_some()),
         ("ldt", d.ldt.is_some()),
-    ] {
-        if set {
-            return fail(format!("{p}.{name}"), "applies to far_field detectors only");
-        }
+    ];
+    if d.kind == DetectorKind::FarField {
+        return Ok(());
     }
-    Ok(())
+    refuse_set_fields(p, &fields, "applies to far_field detectors only")
+}
+
+/// Refuse the first of `fields` (name, whether written) that is set, for `why`.
+pub(super) fn refuse_set_fields(
+    p: &str,
+    fields: &[(&str, bool)],
+    why: &str,
+) -> Result<(), FieldError> {
+    match fields.iter().find(|f| f.1) {
+        Some((name, _)) => fail(format!("{p}.{name}"), why),
+        None => Ok(()),
+    }
 }
 
 fn detector(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {

@@ -1,7 +1,7 @@
 //! `kind = "heat_map"` detectors: the (r, z) voxel grid of heat deposited in a body
 //! (docs/model.md, "Heat deposition"), checked against the body it names.
 
-use super::detectors::body_of;
+use super::detectors::{body_of, refuse_set_fields, surface_fields};
 use crate::config::{DetectorConfig, DetectorKind};
 use crate::geometry::Shape;
 use crate::scene::field::{fail, FieldError};
@@ -16,19 +16,11 @@ const MAX_STEPS: usize = 1024;
 /// box is refused: its corners would cut the outer rings, so a ring's volume would not be
 /// its annulus.
 pub fn heat_map(p: &str, d: &DetectorConfig, bodies: &[Body]) -> Result<DetectorSpec, FieldError> {
-    let misplaced = [
-        ("face", d.face.is_some()),
-        ("nx", d.nx.is_some()),
-        ("ny", d.ny.is_some()),
-        ("bins", d.bins.is_some()),
-        ("hemisphere", d.hemisphere.is_some()),
-    ];
-    if let Some((field, _)) = misplaced.into_iter().find(|f| f.1) {
-        return fail(
-            format!("{p}.{field}"),
-            "does not apply to a heat_map detector (it maps a body's volume: nr, nz, radius_mm)",
-        );
-    }
+    refuse_set_fields(
+        p,
+        &surface_fields(d),
+        "does not apply to a heat_map detector (it maps a body's volume: nr, nz, radius_mm)",
+    )?;
     let (bi, b) = body_of(p, d, bodies)?;
     let rf = format!("{p}.radius_mm");
     let (axis_mm, r_body, z0, z1) = match b.shape {
@@ -100,16 +92,12 @@ pub fn heat_map_fields_only_there(p: &str, d: &DetectorConfig) -> Result<(), Fie
     if d.kind == DetectorKind::HeatMap {
         return Ok(());
     }
-    for (name, set) in [
+    let fields = [
         ("nr", d.nr.is_some()),
         ("nz", d.nz.is_some()),
         ("radius_mm", d.radius_mm.is_some()),
-    ] {
-        if set {
-            return fail(format!("{p}.{name}"), "applies to heat_map detectors only");
-        }
-    }
-    Ok(())
+    ];
+    refuse_set_fields(p, &fields, "applies to heat_map detectors only")
 }
 
 #[cfg(test)]
