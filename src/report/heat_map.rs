@@ -28,8 +28,8 @@ pub struct HeatMapFigures {
     pub total_heat_w: f64,
     pub total_heat_w_std_error: f64,
     /// The total over the ledger's heat term (all volume heat of the scene): 1 when the map
-    /// covers every absorbing body.
-    pub fraction_of_ledger_heat: f64,
+    /// covers every absorbing body; none (null) where the scene deposits no heat.
+    pub fraction_of_ledger_heat: Option<f64>,
     pub peak_w_per_mm3: f64,
     pub peak_w_per_mm3_std_error: f64,
     /// The peak voxel's centre: radius from the axis and height, mm.
@@ -85,7 +85,9 @@ impl HeatDensity {
         HeatMapFigures {
             total_heat_w: self.total_w,
             total_heat_w_std_error: self.total_w_std_error,
-            fraction_of_ledger_heat: self.total_w / tally.ledger_value(LedgerTerm::Heat),
+            fraction_of_ledger_heat: Some(tally.ledger_value(LedgerTerm::Heat))
+                .filter(|&h| h > 0.0)
+                .map(|h| self.total_w / h),
             peak_w_per_mm3: self.w_per_mm3[p],
             peak_w_per_mm3_std_error: self.w_per_mm3_std_error[p],
             peak_r_mm: r,
