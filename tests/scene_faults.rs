@@ -178,8 +178,9 @@ fn a_tally_too_large_for_memory_is_refused_with_its_need() {
         &["--set", "top_map.nx=4096", "--set", "top_map.ny=4096"],
     );
     assert_eq!(code, 2, "{err}");
-    // (3 built-in + 4096^2 map + 1 + 1 + 18 angle) blocks x 64 bins
-    let cells = (3 + 4096 * 4096 + 1 + 1 + 18) * 64u64;
+    // (3 built-in + 4096^2 map + 1 + 1 + 18 angle + 8 heat map: 50 x 10 voxels and the
+    // total packed 64 to a block) blocks x 64 bins
+    let cells = (3 + 4096 * 4096 + 1 + 1 + 18 + 8) * 64u64;
     for n in [
         "led_white.toml",
         "detector.top_map.nx",
