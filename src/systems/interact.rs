@@ -122,9 +122,10 @@ fn analog_outcome(
         return (Outcome::Scattered, 0.0);
     }
     match m.fluorescence.as_ref() {
-        Some(fl) if u < a + b && fl.quantum_yield[k] > 0.0 => {
-            (Outcome::Fluoresced, fluoresce_in_bin(batch, i, scene, fl, ledger))
-        }
+        Some(fl) if u < a + b && fl.quantum_yield[k] > 0.0 => (
+            Outcome::Fluoresced,
+            fluoresce_in_bin(batch, i, scene, fl, ledger),
+        ),
         _ => {
             let w = batch.weight[i];
             if scene.run.loss_split {
