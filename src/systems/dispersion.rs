@@ -10,6 +10,7 @@ use crate::config::Estimator;
 use crate::photon::exits::BatchLedger;
 use crate::photon::PhotonBatch;
 use crate::scene::Scene;
+use crate::spectrum::kernels::find_cumulative;
 use crate::tally::LedgerTerm;
 
 /// The indices (n1, n2) photon `i` meets going from region `from` into region `into`; a
@@ -83,22 +84,12 @@ pub fn collapse_to_one_bin(batch: &mut PhotonBatch, i: usize, estimator: Estimat
 }
 
 /// The bin at `u` (uniform in [0, 1)) of the cumulative power of `row`, over the bins that
-/// carry power (the last of them where rounding leaves `u` beyond the sum).
+/// carry power (the last of them where rounding leaves `u` beyond the sum); the same
+/// cumulative search as the phase mixture's bin pick, scaled by the row's sum.
 pub fn pick_by_power(row: &[f64], u: f64) -> usize {
     let total: f64 = row.iter().sum();
-    let target = u * total;
-    let mut acc = 0.0;
-    let mut last = 0;
-    for (k, &s) in row.iter().enumerate() {
-        if s > 0.0 {
-            acc += s;
-            last = k;
-            if target < acc {
-                return k;
-            }
-        }
-    }
-    last
+    find_cumulative(row, u * total)
+        .unwrap_or_else(|| row.iter().rposition(|&s| s > 0.0).unwrap_or(0))
 }
 
 #[cfg(test)]
