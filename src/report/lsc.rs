@@ -8,7 +8,7 @@ use crate::constants::HC_W_S_NM;
 use crate::scene::Scene;
 use crate::tally::figures::photons_per_s;
 use crate::tally::layout::{BOX_EDGE_FACES, BOX_FACES};
-use crate::tally::{DetectorSlot, DetectorSpec, LedgerTerm, RunTally};
+use crate::tally::{DetectorSlot, DetectorSpec, Estimate, LedgerTerm, RunTally};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -17,6 +17,15 @@ use std::collections::BTreeMap;
 pub struct WithError {
     pub value: f64,
     pub std_error: f64,
+}
+
+impl From<Estimate> for WithError {
+    fn from(e: Estimate) -> Self {
+        WithError {
+            value: e.value,
+            std_error: e.std_error,
+        }
+    }
 }
 
 /// What leaves one face (or a group of faces).

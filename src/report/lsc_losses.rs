@@ -64,13 +64,7 @@ pub fn loss_split(scene: &Scene, t: &RunTally, name: &str) -> LossSplit {
         },
     };
     let face = |label: &str| part(figure(scene, t, &format!("{name}.{label}")));
-    let term = |x: LedgerTerm| {
-        let e = t.ledger(x);
-        part(WithError {
-            value: e.value,
-            std_error: e.std_error,
-        })
-    };
+    let term = |x: LedgerTerm| part(t.ledger(x).into());
     let net = |plus: &[LedgerTerm], minus: &[LedgerTerm]| {
         let v = |xs: &[LedgerTerm]| xs.iter().map(|x| t.ledger_value(*x)).sum::<f64>();
         // the terms' errors added in quadrature (they are nearly independent)
