@@ -5,12 +5,16 @@
 //! distance, positive above the locus (towards green) and negative below (towards purple).
 //! Ohno (2014, LEUKOS 10:47) computes it with a cascade of tables and a parabolic fit; here
 //! the same definition is solved directly: the nearest point of a 1 % table of the locus
-//! (1000-100000 K) brackets the minimum, and golden-section search on ln T over the two
-//! neighbouring intervals, with the locus recomputed exactly from Planck's law and the 1 nm
-//! CIE 1931 functions at each step, converges to a relative 1e-12 in T, far below Ohno's
-//! 1 K target. Planckian stimuli therefore return their own temperature.
+//! (1000-100000 K) brackets the minimum, and a root search on ln T over the two neighbouring
+//! intervals for the point where the distance stops falling, with the locus and its slope
+//! recomputed exactly from Planck's law and the 1 nm CIE 1931 functions at each step,
+//! converges to a relative 1e-13 in T, far below Ohno's 1 K target. Planckian stimuli
+//! therefore return their own temperature. (Golden-section search on the distance, the
+//! fallback where there is no sign change, needed about 55 evaluations of the locus; the
+//! root search 6-8, which matters for a CCT per map pixel.)
 
-use super::planck::planckian_uv;
+use super::bracketed_root::illinois;
+use super::planck::{planckian_uv, planckian_uv_with_slope};
 use std::sync::OnceLock;
 
 /// Lowest temperature searched, K.
@@ -29,18 +33,26 @@ pub struct CctDuv {
     pub duv: f64,
 }
 
-/// The locus tabulated at 1 % steps in T: (T, [u, v]).
-fn locus_table() -> &'static [(f64, [f64; 2])] {
-    static TABLE: OnceLock<Vec<(f64, [f64; 2])>> = OnceLock::new();
+/// The locus tabulated at 1 % steps in T: (T, [u, v], d[u, v]/d ln T).
+fn locus_table() -> &'static [(f64, [f64; 2], [f64; 2])] {
+    type Row = (f64, [f64; 2], [f64; 2]);
+    static TABLE: OnceLock<Vec<Row>> = OnceLock::new();
     TABLE.get_or_init(|| {
         let mut t = CCT_MIN_K;
         let mut rows = Vec::new();
         while t < CCT_MAX_K * 1.01 {
-            rows.push((t.min(CCT_MAX_K), planckian_uv(t.min(CCT_MAX_K))));
+            let (uv, slope) = planckian_uv_with_slope(t.min(CCT_MAX_K));
+            rows.push((t.min(CCT_MAX_K), uv, slope));
             t *= 1.01;
         }
         rows
     })
+}
+
+/// How fast the distance from `uv` to the locus falls with ln T at the locus point `p`
+/// whose slope is `slope`: (uv - p) . dp/d ln T, zero at the nearest point.
+fn falling(uv: [f64; 2], p: [f64; 2], slope: [f64; 2]) -> f64 {
+    (uv[0] - p[0]) * slope[0] + (uv[1] - p[1]) * slope[1]
 }
 
 fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -62,13 +74,18 @@ pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
     if nearest == 0 || nearest == table.len() - 1 {
         return None;
     }
-    let f = |ln_t: f64| dist2(uv, planckian_uv(ln_t.exp()));
-    let ln_t = super::golden::minimise(
-        f,
-        table[nearest - 1].0.ln(),
-        table[nearest + 1].0.ln(),
-        1e-12,
-    );
+    let end = |(t, p, slope): (f64, [f64; 2], [f64; 2])| (t.ln(), falling(uv, p, slope));
+    let (lo, hi) = (end(table[nearest - 1]), end(table[nearest + 1]));
+    // the nearest point is where the distance stops falling
+    let at = |ln_t: f64| {
+        let (p, slope) = planckian_uv_with_slope(ln_t.exp());
+        falling(uv, p, slope)
+    };
+    let ln_t = illinois(at, lo, hi, 1e-13).unwrap_or_else(|| {
+        // no sign change (the distance not unimodal there): search the distance itself
+        let f = |ln_t: f64| dist2(uv, planckian_uv(ln_t.exp()));
+        super::golden::minimise(f, lo.0, hi.0, 1e-12)
+    });
     let t = ln_t.exp();
     let p = planckian_uv(t);
     // Sign from the side of the locus: the locus runs from high u (warm) to low u (cold)
@@ -98,10 +115,10 @@ mod tests {
     #[test]
     fn planckian_spectra_give_their_own_temperature() {
         // The locus is computed by the same path as the stimulus, so the only error is the
-        // search's: it stops with the minimum inside a bracket of 1e-12 in ln T and returns
-        // its midpoint, |ln(CCT / T)| <= 5e-13 (measured: at most 2.2e-13 over 1100-90000 K).
-        // The bound is the bracket itself, twice that; Duv is then the locus's distance over
-        // that step, du/dlnT ~ 0.1 times 5e-13 (measured: at most 3.5e-14).
+        // search's: it stops once its step in ln T falls below 1e-13, superlinearly, so the
+        // error is below the last step (measured: at most 7.8e-14 over 1100-90000 K). The
+        // bound is ten times that step; Duv is then the locus's distance over it, du/dlnT ~
+        // 0.1 times 1e-12 (measured: at most 6.7e-15).
         for t in [
             1100.0, 2000.0, 3000.0, 4000.0, 6500.0, 10_000.0, 25_000.0, 90_000.0,
         ] {

@@ -26,6 +26,7 @@
 
 pub mod ansi;
 pub mod binning;
+pub mod bracketed_root;
 pub mod cam02;
 pub mod cct;
 pub mod cmf;

@@ -5,7 +5,9 @@
 //! c2 = 1.4388e-2 m K (ITS-90). With it, illuminant A (defined in 1931 as a 2848 K radiator
 //! with c2 = 1.435e-2 m K) has CCT 2848 * 1.4388 / 1.435 = 2855.5 K, its published 2856 K.
 
-use super::spd::Spd1nm;
+use super::spd::{lambda_nm, Spd1nm};
+use super::tables::cmf_1nm;
+use super::xyz::Xyz;
 
 /// Second radiation constant, m K (ITS-90; CIE 15:2018).
 pub const C2_M_K: f64 = 1.4388e-2;
@@ -22,6 +24,44 @@ pub fn planck_exitance_w_per_m2_nm(lambda_nm: f64, t_k: f64) -> f64 {
 /// The black body at `t_k` on the 1 nm grid, W m^-2 per nm.
 pub fn planckian_spd(t_k: f64) -> Spd1nm {
     Spd1nm::from_fn(|w| planck_exitance_w_per_m2_nm(w, t_k))
+}
+
+/// The spectral exitance of [`planck_exitance_w_per_m2_nm`] (the same bits) and its
+/// derivative with respect to ln T, both W m^-2 per nm.
+fn exitance_and_log_slope(lambda_nm: f64, t_k: f64) -> (f64, f64) {
+    let l = lambda_nm * 1e-9;
+    let x = C2_M_K / (l * t_k);
+    let em1 = x.exp_m1();
+    let b = C1_W_M2 / l.powi(5) / em1 * 1e-9;
+    // dB / d ln T = B x e^x / (e^x - 1), and e^x / (e^x - 1) = 1 + 1 / (e^x - 1)
+    (b, b * x * (1.0 + 1.0 / em1))
+}
+
+/// CIE 1960 (u, v) of the black body at `t_k` (the same bits as [`planckian_uv`]) and its
+/// derivative with respect to ln T: the CCT's search for the nearest point of the locus
+/// solves (uv - p(T)) . dp/d ln T = 0 with it.
+pub fn planckian_uv_with_slope(t_k: f64) -> ([f64; 2], [f64; 2]) {
+    let (mut xyz, mut slope) = ([0.0; 3], [0.0; 3]);
+    for (i, (_, c)) in cmf_1nm().iter().enumerate() {
+        let (b, db) = exitance_and_log_slope(lambda_nm(i), t_k);
+        for k in 0..3 {
+            xyz[k] += b * c[k];
+            slope[k] += db * c[k];
+        }
+    }
+    let uv = Xyz {
+        x: xyz[0],
+        y: xyz[1],
+        z: xyz[2],
+    }
+    .uv_1960()
+    .expect("a black body has positive XYZ");
+    // u = 4X / D, v = 6Y / D with D = X + 15Y + 3Z, differentiated as quotients
+    let d = xyz[0] + 15.0 * xyz[1] + 3.0 * xyz[2];
+    let dd = slope[0] + 15.0 * slope[1] + 3.0 * slope[2];
+    let du = 4.0 * (slope[0] * d - xyz[0] * dd) / (d * d);
+    let dv = 6.0 * (slope[1] * d - xyz[1] * dd) / (d * d);
+    (uv, [du, dv])
 }
 
 /// CIE 1960 (u, v) of the black body at `t_k`, from the 1 nm CIE 1931 functions, 360-830 nm.
@@ -70,5 +110,26 @@ mod tests {
             (u - 0.2004).abs() < 2e-4 && (v - 0.3104).abs() < 2e-4,
             "{u} {v}"
         );
+    }
+
+    #[test]
+    fn locus_slope_is_the_derivative_of_the_locus() {
+        // The same bits as planckian_uv, and a slope that central differences of step h in
+        // ln T reproduce to their truncation error, h^2 |p'''| / 6 ~ 1e-9 here, plus
+        // rounding eps / h ~ 1e-12.
+        for t in [1200.0, 2700.0, 4000.0, 6500.0, 20_000.0, 90_000.0] {
+            let (uv, slope) = planckian_uv_with_slope(t);
+            assert_eq!(uv, planckian_uv(t), "{t} K");
+            let h: f64 = 1e-4;
+            let (up, down) = (planckian_uv(t * h.exp()), planckian_uv(t * (-h).exp()));
+            for c in 0..2 {
+                let fd = (up[c] - down[c]) / (2.0 * h);
+                assert!(
+                    (fd - slope[c]).abs() < 1e-8,
+                    "{t} K, {c}: {fd} vs {}",
+                    slope[c]
+                );
+            }
+        }
     }
 }

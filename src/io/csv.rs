@@ -59,9 +59,10 @@ impl Csv {
     pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let delimiter = sniff_delimiter(text);
-        let mut rows = Vec::new();
-        // line by line (`lines` drops the '\r' of CRLF): exact line numbers, and comments
-        // and blank lines never reach the parser
+        // comments and blank lines never reach the parser, and each kept line is one record
+        // (`lines` drops the '\r' of CRLF), so a record's index gives its line number
+        let mut kept = String::with_capacity(text.len());
+        let mut line_of = Vec::new();
         for (i, raw) in text.lines().enumerate() {
             let l = raw.trim();
             if l.is_empty() || l.starts_with('#') {
@@ -74,21 +75,32 @@ impl Csv {
                     located(origin, i as u64 + 1)
                 ));
             }
-            let mut reader = ::csv::ReaderBuilder::new()
-                .has_headers(false)
-                .trim(::csv::Trim::All)
-                .delimiter(delimiter)
-                .from_reader(l.as_bytes());
-            let record = reader
-                .records()
-                .next()
-                .transpose()
-                .map_err(|e| format!("{}: not CSV: {e}", located(origin, i as u64 + 1)))?
-                .unwrap_or_default();
+            kept.push_str(l);
+            kept.push('\n');
+            line_of.push(i as u64 + 1);
+        }
+        // one reader for the whole text: building a reader builds its parser's state machine,
+        // which per line was most of the time spent reading the bundled tables
+        let mut reader = ::csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(::csv::Trim::All)
+            .delimiter(delimiter)
+            .from_reader(kept.as_bytes());
+        let mut rows = Vec::with_capacity(line_of.len());
+        for (record, &line) in reader.records().zip(&line_of) {
+            let record = record.map_err(|e| format!("{}: not CSV: {e}", located(origin, line)))?;
             rows.push(Row {
-                line: i as u64 + 1,
+                line,
                 fields: record.iter().map(str::to_string).collect(),
             });
+        }
+        if rows.len() != line_of.len() {
+            return Err(format!(
+                "{origin}: not CSV: {} lines gave {} records",
+                line_of.len(),
+                rows.len()
+            ));
         }
         Ok(Self {
             origin: origin.to_string(),

@@ -95,9 +95,12 @@ impl MapPhotometry {
         }
     }
 
-    /// CCT (K) of the lit pixels.
+    /// CCT (K) of the lit pixels, on all cores: each is a root search over the exact locus
+    /// (about 40 us), and a 64 x 64 map has thousands.
     pub fn cct_k(&self) -> Vec<Option<f64>> {
+        use rayon::prelude::*;
         (0..self.grid.pixels())
+            .into_par_iter()
             .map(|p| {
                 let [u, v] = self.uv_prime[p].filter(|_| self.lit(p))?;
                 cct_duv([u, v * 2.0 / 3.0]).map(|c| c.cct_k)
