@@ -10,8 +10,8 @@
 //! recomputed exactly from Planck's law and the 1 nm CIE 1931 functions at each step,
 //! converges to a relative 1e-13 in T, far below Ohno's 1 K target. Planckian stimuli
 //! therefore return their own temperature. (Golden-section search on the distance, the
-//! fallback where there is no sign change, needed about 55 evaluations of the locus; the
-//! root search 6-8, which matters for a CCT per map pixel.)
+//! fallback where there is no sign change, needed about 50 evaluations of the locus; the
+//! root search about 7, which matters for a CCT per map pixel.)
 
 use super::bracketed_root::illinois;
 use super::planck::{planckian_uv, planckian_uv_with_slope};
