@@ -1,8 +1,8 @@
 //! The root of a continuous function inside a bracket where it changes sign, by the Illinois
 //! variant of regula falsi (Dowell and Jarratt, BIT 11, 168-174 (1971)): the CCT's nearest
-//! point of the locus, where golden-section search on the distance took about 50 evaluations
-//! of the locus and this takes about 7 (at most 15 in the colour tests). (The `roots` crate has Brent's method but is at
-//! 0.0.8 and unmaintained; this is twenty lines.)
+//! point of the locus, where golden-section search on the distance took about 50
+//! evaluations of the locus and this takes about 7 (at most 15 in the colour tests). The
+//! `roots` crate has Brent's method but is at 0.0.8 and unmaintained; this is twenty lines.
 
 /// A root of `g` in `[a, b]`, given `ga = g(a)` and `gb = g(b)` (a caller often has them
 /// from a table), once the step falls below `tol` (absolute, in the argument's units), or
