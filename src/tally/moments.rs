@@ -161,6 +161,11 @@ impl RunTally {
             let r = blk as usize * self.bins..(blk as usize + 1) * self.bins;
             for i in r {
                 let x = b.cells[i];
+                if x == 0.0 {
+                    // adds nothing; most of a monochromatic photon's row (the conversion
+                    // of a zero is a library call)
+                    continue;
+                }
                 self.sum[i] += to_fixed(x, u);
                 self.sum_sq_per_n[i] += to_fixed(x * x / n, u2);
             }
