@@ -11,6 +11,7 @@
 //!   deviation, or a powder's d50 and span), volume or weight loading.
 //! - [`phase_table`]: the angle grid (fine in the forward diffraction peak, width ~1/x) and the
 //!   per-bin tabulated phase functions with their inverse-CDF sampler.
+//! - `phase_cell`: the tables' cells packed per bin, as that sampler solves in them.
 //! - [`grains`]: a distribution on the scene's spectral grid: per-bin cross sections per grain,
 //!   mean grain volume, asymmetry and phase tables, which `scene::build` turns into mu_s and
 //!   mu_a at any volume fraction.
@@ -20,6 +21,7 @@
 pub mod cache;
 pub mod distribution;
 pub mod grains;
+mod phase_cell;
 pub mod phase_table;
 pub mod report;
 pub mod sphere;

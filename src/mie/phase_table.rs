@@ -14,6 +14,7 @@
 //! it keeps to 180 degrees. For the LED's 15 um grains (x up to ~190) that is about 1500
 //! nodes; the tables' mean cosine then matches Mie's g to a few 1e-4.
 
+use super::phase_cell::PhaseCell;
 use super::MieError;
 use std::f64::consts::PI;
 
@@ -64,6 +65,9 @@ pub struct PhaseTableSet {
     /// g / GUIDE, so an inverse-CDF search scans only the nodes between two entries (the
     /// same node a search of the whole row finds; a power of two keeps g / GUIDE exact).
     guide: Vec<u32>,
+    /// The cells as the sampler solves in them, bin-major (`k * (nodes - 1) + j`): one
+    /// record per sample instead of two node-major densities and two cosines.
+    cells: Vec<PhaseCell>,
 }
 
 // 2048 entries: the LED's tables have ~1500 nodes, most of them at the ripple step over the
@@ -124,6 +128,14 @@ impl PhaseTableSet {
                 guide.push(f.partition_point(|&v| v <= u) as u32);
             }
         }
+        let cells = (0..bins)
+            .flat_map(|k| {
+                let (cos, pdf) = (&cos, &pdf);
+                (0..n - 1).map(move |j| {
+                    PhaseCell::new(cos[j], cos[j + 1], pdf[j * bins + k], pdf[(j + 1) * bins + k])
+                })
+            })
+            .collect();
         Ok(Self {
             cos,
             bins,
@@ -131,6 +143,7 @@ impl PhaseTableSet {
             cdf,
             mean_cos,
             guide,
+            cells,
         })
     }
 
@@ -221,19 +234,7 @@ impl PhaseTableSet {
             self.guide[base + g + 1] as usize,
         );
         let j = (a + f[a..b].partition_point(|&v| v <= u)).clamp(1, n - 1) - 1;
-        let h = self.cos[j + 1] - self.cos[j];
-        // 2 pi h (p0 t + d t^2 / 2) = u - f[j], solved without cancellation
-        let rho = (u - f[j]).max(0.0) / (2.0 * PI * h);
-        let p0 = self.pdf[j * self.bins + k];
-        let d = self.pdf[(j + 1) * self.bins + k] - p0;
-        let disc = (p0 * p0 + 2.0 * d * rho).max(0.0);
-        let den = p0 + disc.sqrt();
-        let t = if den > 0.0 {
-            (2.0 * rho / den).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = (self.cos[j] + h * t).clamp(-1.0, 1.0);
+        let (c, t) = self.cells[k * (n - 1) + j].invert(f[j], u);
         (c, (j, t))
     }
 
@@ -453,6 +454,58 @@ mod tests {
         assert!(PhaseTableSet::from_values(vec![-1.0, 0.5], &[vec![1.0, 1.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![0.0, 0.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![1.0, -1.0]]).is_err());
+    }
+
+    /// The sampler as it was before the packed cells: the search of the whole CDF row and
+    /// the solve from the node-major densities and the shared cosines.
+    fn sample_from_nodes(t: &PhaseTableSet, k: usize, u: f64) -> (f64, (usize, f64)) {
+        let n = t.cos.len();
+        let f = &t.cdf[k * n..(k + 1) * n];
+        let j = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
+        let h = t.cos[j + 1] - t.cos[j];
+        let rho = (u - f[j]).max(0.0) / (2.0 * PI * h);
+        let p0 = t.pdf[j * t.bins + k];
+        let d = t.pdf[(j + 1) * t.bins + k] - p0;
+        let disc = (p0 * p0 + 2.0 * d * rho).max(0.0);
+        let den = p0 + disc.sqrt();
+        let tt = if den > 0.0 {
+            (2.0 * rho / den).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        ((t.cos[j] + h * tt).clamp(-1.0, 1.0), (j, tt))
+    }
+
+    #[test]
+    fn packed_cells_sample_the_bits_the_node_formula_samples() {
+        // many bins of different lobes on the LED's grid: Mie at 450 nm, HG from back to
+        // strongly forward, flat
+        let (mie, _, _) = led_table();
+        let cos = mie.cos_grid().to_vec();
+        let mut rows = vec![cos.iter().map(|&c| mie.pdf(0, c)).collect::<Vec<f64>>()];
+        for g in [-0.5, 0.0, 0.3, 0.7, 0.9, 0.99] {
+            let hg = HenyeyGreenstein::new(g).unwrap();
+            rows.push(cos.iter().map(|&c| hg.pdf(c)).collect());
+        }
+        rows.push(vec![1.0; cos.len()]);
+        let t = PhaseTableSet::from_values(cos, &rows).unwrap();
+        let mut rng = BatchRng::from_seed(2024);
+        let edges = [0.0, 1e-300, 0.5, 1.0 - f64::EPSILON / 2.0];
+        for i in 0..400_000 {
+            let k = i % t.bins();
+            let u = if i < 4 * t.bins() {
+                edges[i / t.bins()]
+            } else {
+                rng.uniform()
+            };
+            let (c, (j, tt)) = t.sample_located(k, u);
+            let (c0, (j0, t0)) = sample_from_nodes(&t, k, u);
+            assert_eq!(
+                (c.to_bits(), j, tt.to_bits()),
+                (c0.to_bits(), j0, t0.to_bits()),
+                "bin {k}, u = {u:e}"
+            );
+        }
     }
 
     #[test]
