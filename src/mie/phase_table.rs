@@ -132,7 +132,12 @@ impl PhaseTableSet {
             .flat_map(|k| {
                 let (cos, pdf) = (&cos, &pdf);
                 (0..n - 1).map(move |j| {
-                    PhaseCell::new(cos[j], cos[j + 1], pdf[j * bins + k], pdf[(j + 1) * bins + k])
+                    PhaseCell::new(
+                        cos[j],
+                        cos[j + 1],
+                        pdf[j * bins + k],
+                        pdf[(j + 1) * bins + k],
+                    )
                 })
             })
             .collect();
