@@ -10,8 +10,8 @@
 //! - [`distribution`]: monodisperse and log-normal grains (median and geometric standard
 //!   deviation, or a powder's d50 and span), volume or weight loading.
 //! - [`phase_table`]: the angle grid (fine in the forward diffraction peak, width ~1/x) and the
-//!   per-bin tabulated phase functions with their inverse-CDF sampler.
-//! - `phase_cell`: the tables' cells packed per bin, as that sampler solves in them.
+//!   per-bin tabulated phase functions with their inverse-CDF sampler; `phase_node`, the
+//!   per-bin layout that sampler reads.
 //! - [`grains`]: a distribution on the scene's spectral grid: per-bin cross sections per grain,
 //!   mean grain volume, asymmetry and phase tables, which `scene::build` turns into mu_s and
 //!   mu_a at any volume fraction.
@@ -21,7 +21,7 @@
 pub mod cache;
 pub mod distribution;
 pub mod grains;
-mod phase_cell;
+mod phase_node;
 pub mod phase_table;
 pub mod report;
 pub mod sphere;

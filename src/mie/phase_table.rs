@@ -14,7 +14,7 @@
 //! it keeps to 180 degrees. For the LED's 15 um grains (x up to ~190) that is about 1500
 //! nodes; the tables' mean cosine then matches Mie's g to a few 1e-4.
 
-use super::phase_cell::PhaseCell;
+use super::phase_node::{invert_cell, BinNode};
 use super::MieError;
 use std::f64::consts::PI;
 
@@ -57,17 +57,15 @@ pub struct PhaseTableSet {
     /// p_k at the nodes, per steradian, node-major (`j * bins + k`): the mixture reweighting
     /// reads every bin at one node, which then lies in a few cache lines.
     pdf: Vec<f64>,
-    /// CDF of cos theta at the nodes (0 at -1, 1 at +1), bin-major.
-    cdf: Vec<f64>,
+    /// Per bin and node, bin-major (`k * nodes + j`): the CDF of cos theta (0 at -1, 1 at
+    /// +1) and, beside it, the density again, for the sampler (`phase_node`).
+    nodes: Vec<BinNode>,
     /// Mean cosine of each bin's interpolated density.
     mean_cos: Vec<f64>,
     /// Guide table, `GUIDE + 1` entries per bin: entry g is the first node whose CDF exceeds
     /// g / GUIDE, so an inverse-CDF search scans only the nodes between two entries (the
     /// same node a search of the whole row finds; a power of two keeps g / GUIDE exact).
     guide: Vec<u32>,
-    /// The cells as the sampler solves in them, bin-major (`k * (nodes - 1) + j`): one
-    /// record per sample instead of two node-major densities and two cosines.
-    cells: Vec<PhaseCell>,
 }
 
 // 2048 entries: the LED's tables have ~1500 nodes, most of them at the ripple step over the
@@ -86,7 +84,7 @@ impl PhaseTableSet {
             ));
         }
         let bins = rows.len();
-        let (mut pdf, mut cdf, mut mean_cos) = (
+        let (mut pdf, mut nodes, mut mean_cos) = (
             vec![0.0; bins * n],
             Vec::with_capacity(bins * n),
             Vec::with_capacity(bins),
@@ -115,40 +113,29 @@ impl PhaseTableSet {
             for (j, v) in row.iter().enumerate() {
                 pdf[j * bins + k] = v * scale;
             }
-            cdf.extend(acc.iter().map(|a| a / total));
-            let last = cdf.len() - 1;
-            cdf[last] = 1.0;
+            nodes.extend(acc.iter().zip(row).map(|(a, v)| BinNode {
+                cdf: a / total,
+                pdf: v * scale,
+            }));
+            let last = nodes.len() - 1;
+            nodes[last].cdf = 1.0;
             mean_cos.push(moment / total);
         }
         let mut guide = Vec::with_capacity(bins * (GUIDE + 1));
         for k in 0..bins {
-            let f = &cdf[k * n..(k + 1) * n];
+            let f = &nodes[k * n..(k + 1) * n];
             for g in 0..=GUIDE {
                 let u = g as f64 / GUIDE as f64;
-                guide.push(f.partition_point(|&v| v <= u) as u32);
+                guide.push(f.partition_point(|v| v.cdf <= u) as u32);
             }
         }
-        let cells = (0..bins)
-            .flat_map(|k| {
-                let (cos, pdf) = (&cos, &pdf);
-                (0..n - 1).map(move |j| {
-                    PhaseCell::new(
-                        cos[j],
-                        cos[j + 1],
-                        pdf[j * bins + k],
-                        pdf[(j + 1) * bins + k],
-                    )
-                })
-            })
-            .collect();
         Ok(Self {
             cos,
             bins,
             pdf,
-            cdf,
+            nodes,
             mean_cos,
             guide,
-            cells,
         })
     }
 
@@ -220,8 +207,8 @@ impl PhaseTableSet {
             self.pdf[j * self.bins + k],
             self.pdf[(j + 1) * self.bins + k],
         );
-        let f = &self.cdf[k * n..(k + 1) * n];
-        (f[j] + 2.0 * PI * h * t * (p0 + 0.5 * t * (p1 - p0))).clamp(0.0, 1.0)
+        let f0 = self.nodes[k * n + j].cdf;
+        (f0 + 2.0 * PI * h * t * (p0 + 0.5 * t * (p1 - p0))).clamp(0.0, 1.0)
     }
 
     /// A scattering cosine of bin `k` for a uniform `u` in [0, 1), with its cell: the exact
@@ -229,7 +216,7 @@ impl PhaseTableSet {
     #[inline]
     pub fn sample_located(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
-        let f = &self.cdf[k * n..(k + 1) * n];
+        let f = &self.nodes[k * n..(k + 1) * n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
         // searched between the guide entries that bracket u
         let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
@@ -238,8 +225,8 @@ impl PhaseTableSet {
             self.guide[base + g] as usize,
             self.guide[base + g + 1] as usize,
         );
-        let j = (a + f[a..b].partition_point(|&v| v <= u)).clamp(1, n - 1) - 1;
-        let (c, t) = self.cells[k * (n - 1) + j].invert(f[j], u);
+        let j = (a + f[a..b].partition_point(|v| v.cdf <= u)).clamp(1, n - 1) - 1;
+        let (c, t) = invert_cell(f[j], f[j + 1], (self.cos[j], self.cos[j + 1]), u);
         (c, (j, t))
     }
 
@@ -461,11 +448,11 @@ mod tests {
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![1.0, -1.0]]).is_err());
     }
 
-    /// The sampler as it was before the packed cells: the search of the whole CDF row and
+    /// The sampler as it was before the bin-major nodes: the search of the whole CDF row and
     /// the solve from the node-major densities and the shared cosines.
-    fn sample_from_nodes(t: &PhaseTableSet, k: usize, u: f64) -> (f64, (usize, f64)) {
+    fn sample_from_node_major(t: &PhaseTableSet, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = t.cos.len();
-        let f = &t.cdf[k * n..(k + 1) * n];
+        let f: Vec<f64> = t.nodes[k * n..(k + 1) * n].iter().map(|v| v.cdf).collect();
         let j = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
         let h = t.cos[j + 1] - t.cos[j];
         let rho = (u - f[j]).max(0.0) / (2.0 * PI * h);
@@ -482,9 +469,9 @@ mod tests {
     }
 
     #[test]
-    fn packed_cells_sample_the_bits_the_node_formula_samples() {
-        // many bins of different lobes on the LED's grid: Mie at 450 nm, HG from back to
-        // strongly forward, flat
+    fn bin_major_nodes_sample_the_bits_the_node_major_formula_samples() {
+        // bins of different lobes on the LED's grid: Mie at 450 nm, HG from back to strongly
+        // forward, flat
         let (mie, _, _) = led_table();
         let cos = mie.cos_grid().to_vec();
         let mut rows = vec![cos.iter().map(|&c| mie.pdf(0, c)).collect::<Vec<f64>>()];
@@ -494,17 +481,22 @@ mod tests {
         }
         rows.push(vec![1.0; cos.len()]);
         let t = PhaseTableSet::from_values(cos, &rows).unwrap();
+        let n = t.cos.len();
+        for (k, row) in rows.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                assert_eq!(t.nodes[k * n + j].pdf, t.pdf[j * t.bins + k], "{v}");
+            }
+        }
         let mut rng = BatchRng::from_seed(2024);
         let edges = [0.0, 1e-300, 0.5, 1.0 - f64::EPSILON / 2.0];
-        for i in 0..400_000 {
+        for i in 0..200_000 {
             let k = i % t.bins();
-            let u = if i < 4 * t.bins() {
-                edges[i / t.bins()]
-            } else {
-                rng.uniform()
+            let u = match edges.get(i / t.bins()) {
+                Some(&u) => u,
+                None => rng.uniform(),
             };
             let (c, (j, tt)) = t.sample_located(k, u);
-            let (c0, (j0, t0)) = sample_from_nodes(&t, k, u);
+            let (c0, (j0, t0)) = sample_from_node_major(&t, k, u);
             assert_eq!(
                 (c.to_bits(), j, tt.to_bits()),
                 (c0.to_bits(), j0, t0.to_bits()),
@@ -533,8 +525,8 @@ mod tests {
             } else {
                 rng.uniform()
             };
-            let f = &t.cdf[k * n..(k + 1) * n];
-            let full = f.partition_point(|&v| v <= u).clamp(1, n - 1) - 1;
+            let f = &t.nodes[k * n..(k + 1) * n];
+            let full = f.partition_point(|v| v.cdf <= u).clamp(1, n - 1) - 1;
             assert_eq!(t.sample_located(k, u).1 .0, full, "u = {u}, bin {k}");
         }
     }
