@@ -65,7 +65,8 @@ pub struct PhaseTableSet {
     /// Guide table, `GUIDE + 1` entries per bin: entry g is the first node whose CDF exceeds
     /// g / GUIDE, so an inverse-CDF search scans only the nodes between two entries (the
     /// same node a search of the whole row finds; a power of two keeps g / GUIDE exact).
-    guide: Vec<u32>,
+    /// 16 bits (4 kB a bin) leave more of the cache to the nodes.
+    guide: Vec<u16>,
 }
 
 // 2048 entries: the LED's tables have ~1500 nodes, most of them at the ripple step over the
@@ -82,6 +83,12 @@ impl PhaseTableSet {
             return Err(MieError::new(
                 "a phase table needs cosines ascending strictly from -1 to 1",
             ));
+        }
+        if n > u16::MAX as usize {
+            return Err(MieError::new(format!(
+                "a phase table holds at most {} cosines, not {n}",
+                u16::MAX
+            )));
         }
         let bins = rows.len();
         let (mut pdf, mut nodes, mut mean_cos) = (
@@ -126,7 +133,7 @@ impl PhaseTableSet {
             let f = &nodes[k * n..(k + 1) * n];
             for g in 0..=GUIDE {
                 let u = g as f64 / GUIDE as f64;
-                guide.push(f.partition_point(|v| v.cdf <= u) as u32);
+                guide.push(f.partition_point(|v| v.cdf <= u) as u16);
             }
         }
         Ok(Self {
@@ -446,6 +453,12 @@ mod tests {
         assert!(PhaseTableSet::from_values(vec![-1.0, 0.5], &[vec![1.0, 1.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![0.0, 0.0]]).is_err());
         assert!(PhaseTableSet::from_values(vec![-1.0, 1.0], &[vec![1.0, -1.0]]).is_err());
+        // the guide's 16-bit node indices
+        let n = u16::MAX as usize + 1;
+        let cos: Vec<f64> = (0..n)
+            .map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64)
+            .collect();
+        assert!(PhaseTableSet::from_values(cos, &[vec![1.0; n]]).is_err());
     }
 
     /// The sampler as it was before the bin-major nodes: the search of the whole CDF row and
