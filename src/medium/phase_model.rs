@@ -93,6 +93,19 @@ impl PhaseModel {
         }
     }
 
+    /// Warms the cache for the next scatter of a photon of bin `k` whose stream is `rng`,
+    /// should that be its third draw from now (a free path, the collision's outcome, then
+    /// the cosine): a hint, it draws nothing from `rng` and changes no result.
+    #[inline]
+    pub fn prefetch_next_in_bin(&self, k: usize, rng: &BatchRng) {
+        if let Self::Table(t) = self {
+            let mut ahead = rng.clone();
+            ahead.next_u64();
+            ahead.next_u64();
+            t.prefetch(k, ahead.uniform());
+        }
+    }
+
     /// A scattered direction for a packet with scattered spectrum `row` (unit sum), which is
     /// reweighted by p_j / sum_k q_k p_k and renormalised; returns the direction and the sum
     /// of the reweighted row before renormalisation (the factor for the packet weight: 1 to

@@ -237,6 +237,25 @@ impl PhaseTableSet {
         (c, (j, t))
     }
 
+    /// Asks the cache for the nodes [`Self::sample_located`] will read for bin `k` and the
+    /// uniform `u` (a hint: it changes no result).
+    #[inline]
+    pub fn prefetch(&self, k: usize, u: f64) {
+        let n = self.cos.len();
+        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
+        let a = self.guide[k * (GUIDE + 1) + g] as usize;
+        let node = &self.nodes[k * n + a.max(1) - 1];
+        // SAFETY: a prefetch reads nothing and cannot fault; SSE is in every x86-64
+        #[cfg(target_arch = "x86_64")]
+        unsafe {
+            std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                (node as *const BinNode).cast(),
+            )
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = node;
+    }
+
     /// A scattering cosine of bin `k` for a uniform `u` in [0, 1).
     #[inline]
     pub fn sample_cos(&self, k: usize, u: f64) -> f64 {

@@ -95,8 +95,12 @@ pub fn collide(
         }
         Outcome::Scattered if mono => {
             let k = batch.bin[i] as usize;
-            m.phase
-                .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng[i])
+            let dir = m
+                .phase
+                .sample_direction_in_bin(batch.dir[i], k, &mut batch.rng[i]);
+            // the table's lines for the next scatter load during the flight
+            m.phase.prefetch_next_in_bin(k, &batch.rng[i]);
+            dir
         }
         Outcome::Scattered => scatter_direction_for_spectrum(batch, i, m, ledger, scratch),
         Outcome::Fluoresced => sample_isotropic(&mut batch.rng[i]),
