@@ -30,10 +30,19 @@ pub fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
 /// it rounding errors would compound over long random walks.
 #[inline]
 pub fn rotate_to(axis: DVec3, cos_theta: f64, phi: f64) -> DVec3 {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
+}
+
+/// [`rotate_to`] with the azimuth given by its sine and cosine, the same operations in the
+/// same order (so the same bits). A sampler that calls `sin_cos` before it computes the
+/// polar angle has little live across that call: every register is caller-saved, so a
+/// basis built first would be spilled around it.
+#[inline(always)]
+pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
     let (t, b) = orthonormal_basis(axis);
-    let (sin_phi, cos_phi) = phi.sin_cos();
     (t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta).normalize()
 }
 

@@ -114,8 +114,9 @@ impl Shape {
     }
 
     /// Where a ray from inside leaves. Never negative: a point that rounding put just
-    /// outside leaves at t = 0.
-    #[inline]
+    /// outside leaves at t = 0. Always inlined: returned through memory, the hit costs a
+    /// store and a reload of its pieces on every segment.
+    #[inline(always)]
     pub fn exit(&self, p: DVec3, d: DVec3) -> FaceHit {
         let (z0, z1) = self.z_range();
         let (face, normal) = z_face(d.z);
@@ -188,55 +189,24 @@ impl Shape {
     }
 
     /// Where a ray from outside enters, if it does.
-    #[inline]
+    ///
+    /// A slab's answer is inlined; a box's and a cylinder's are calls, so that the
+    /// world's search over bodies (`next_boundary`) does not hoist their invariants (the
+    /// direction's side normals) ahead of its loop, where a slab scene would pay for them.
+    #[inline(always)]
     pub fn entry(&self, p: DVec3, d: DVec3) -> Option<FaceHit> {
         let (z0, z1) = self.z_range();
-        let (mut near, mut far) = axis_interval(p.z, d.z, z0, z1)?;
+        let (near, far) = axis_interval(p.z, d.z, z0, z1)?;
         let (face, _) = z_face(-d.z);
         let normal = if d.z > 0.0 { DVec3::NEG_Z } else { DVec3::Z };
-        let mut hit_face = (face, normal);
-        match *self {
-            Shape::Box { min, max } => {
-                for (axis, n) in [(0usize, DVec3::X), (1, DVec3::Y)] {
-                    let (a, b) = axis_interval(p[axis], d[axis], min[axis], max[axis])?;
-                    if a > near {
-                        near = a;
-                        hit_face = (Face::Side, if d[axis] > 0.0 { -n } else { n });
-                    }
-                    far = far.min(b);
-                }
-            }
+        let z_entry = (near, far, (face, normal));
+        let (near, far, hit_face) = match *self {
+            Shape::Box { min, max } => box_sides_entry(p, d, min, max, z_entry)?,
             Shape::Cylinder { cx, cy, radius, .. } => {
-                let (ox, oy) = (p.x - cx, p.y - cy);
-                let a = d.x * d.x + d.y * d.y;
-                let c = ox * ox + oy * oy - radius * radius;
-                if a == 0.0 {
-                    if c >= 0.0 {
-                        return None;
-                    }
-                } else {
-                    let b = ox * d.x + oy * d.y;
-                    let disc = b * b - a * c;
-                    if disc < 0.0 {
-                        return None;
-                    }
-                    let s = disc.sqrt();
-                    let q = if b > 0.0 { -b - s } else { -b + s };
-                    let (mut r0, mut r1) = (q / a, if q != 0.0 { c / q } else { 0.0 });
-                    if r0 > r1 {
-                        std::mem::swap(&mut r0, &mut r1);
-                    }
-                    if r0 > near {
-                        near = r0;
-                        let h = p + d * r0;
-                        let n = DVec3::new(h.x - cx, h.y - cy, 0.0).normalize_or(DVec3::X);
-                        hit_face = (Face::Side, n);
-                    }
-                    far = far.min(r1);
-                }
+                cylinder_side_entry(p, d, cx, cy, radius, z_entry)?
             }
-            Shape::Slab { .. } => {}
-        }
+            Shape::Slab { .. } => z_entry,
+        };
         if far <= T_EPS_MM || near >= far || near < -1e-9 {
             return None;
         }
@@ -246,6 +216,72 @@ impl Shape {
             normal: hit_face.1,
         })
     }
+}
+
+/// The parametric interval of a ray inside a body along z, with the face it enters by:
+/// `(near, far, (face, outward normal))`.
+type EntryInterval = (f64, f64, (Face, DVec3));
+
+/// A box's entry interval: `z` (along z) narrowed by its x and y sides.
+#[inline(never)]
+fn box_sides_entry(
+    p: DVec3,
+    d: DVec3,
+    min: DVec3,
+    max: DVec3,
+    z: EntryInterval,
+) -> Option<EntryInterval> {
+    let (mut near, mut far, mut hit_face) = z;
+    for (axis, n) in [(0usize, DVec3::X), (1, DVec3::Y)] {
+        let (a, b) = axis_interval(p[axis], d[axis], min[axis], max[axis])?;
+        if a > near {
+            near = a;
+            hit_face = (Face::Side, if d[axis] > 0.0 { -n } else { n });
+        }
+        far = far.min(b);
+    }
+    Some((near, far, hit_face))
+}
+
+/// A cylinder's entry interval: `z` (along z) narrowed by its curved side.
+#[inline(never)]
+fn cylinder_side_entry(
+    p: DVec3,
+    d: DVec3,
+    cx: f64,
+    cy: f64,
+    radius: f64,
+    z: EntryInterval,
+) -> Option<EntryInterval> {
+    let (mut near, mut far, mut hit_face) = z;
+    let (ox, oy) = (p.x - cx, p.y - cy);
+    let a = d.x * d.x + d.y * d.y;
+    let c = ox * ox + oy * oy - radius * radius;
+    if a == 0.0 {
+        if c >= 0.0 {
+            return None;
+        }
+    } else {
+        let b = ox * d.x + oy * d.y;
+        let disc = b * b - a * c;
+        if disc < 0.0 {
+            return None;
+        }
+        let s = disc.sqrt();
+        let q = if b > 0.0 { -b - s } else { -b + s };
+        let (mut r0, mut r1) = (q / a, if q != 0.0 { c / q } else { 0.0 });
+        if r0 > r1 {
+            std::mem::swap(&mut r0, &mut r1);
+        }
+        if r0 > near {
+            near = r0;
+            let h = p + d * r0;
+            let n = DVec3::new(h.x - cx, h.y - cy, 0.0).normalize_or(DVec3::X);
+            hit_face = (Face::Side, n);
+        }
+        far = far.min(r1);
+    }
+    Some((near, far, hit_face))
 }
 
 #[cfg(test)]

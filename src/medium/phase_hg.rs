@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use crate::geometry::frame::rotate_to;
+use crate::geometry::frame::rotate_by_sin_cos;
 use crate::rng::BatchRng;
 
 /// Below this `|g|` the phase function is treated as exactly isotropic.
@@ -93,9 +93,12 @@ impl HenyeyGreenstein {
     /// function depends on the scattering angle only).
     #[inline]
     pub fn sample_direction(&self, incoming: DVec3, rng: &mut BatchRng) -> DVec3 {
-        let cos_theta = self.sample_cos(rng.uniform());
+        // the draws in their order (polar, then azimuth); the azimuth's `sin_cos` first,
+        // while little is live (`rotate_by_sin_cos`)
+        let u_polar = rng.uniform();
         let phi = 2.0 * PI * rng.uniform();
-        rotate_to(incoming, cos_theta, phi)
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        rotate_by_sin_cos(incoming, self.sample_cos(u_polar), sin_phi, cos_phi)
     }
 }
 

@@ -3,6 +3,7 @@
 //! is reweighted exactly (unbiased); the net weight change is booked as reweighting.
 
 use crate::config::Estimator;
+use crate::medium::Medium;
 use crate::photon::batch::WORLD;
 use crate::photon::exits::BatchLedger;
 use crate::photon::{Fate, Hit, PhotonBatch};
@@ -11,8 +12,9 @@ use crate::spectrum::kernels::{attenuate, dot};
 use crate::tally::LedgerTerm;
 use glam::DVec3;
 
-/// The next boundary ahead of a ray in `region`: distance (mm) and what is there.
-#[inline]
+/// The next boundary ahead of a ray in `region`: distance (mm) and what is there. Always
+/// inlined: returned through memory, the pair costs a store and reload on every segment.
+#[inline(always)]
 pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hit) {
     if region != WORLD {
         let body = region - 1;
@@ -72,6 +74,28 @@ pub fn segment_to_boundary(
     scene: &Scene,
     ledger: &mut BatchLedger,
 ) -> Option<(f64, Hit)> {
+    flight_ahead(batch, i, scene, ledger).map(|f| (f.dist, f.hit))
+}
+
+/// A flight through an extinguishing medium, as `flight_ahead` found it: where it starts,
+/// the boundary ahead and the medium (kept in registers across `hop`, not read again).
+struct Flight<'s> {
+    p: DVec3,
+    d: DVec3,
+    dist: f64,
+    hit: Hit,
+    m: &'s Medium,
+}
+
+/// `segment_to_boundary` with what it read: always inlined, so that the pair it returns
+/// stays in registers rather than going through memory on every segment.
+#[inline(always)]
+fn flight_ahead<'s>(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &'s Scene,
+    ledger: &mut BatchLedger,
+) -> Option<Flight<'s>> {
     ledger[LedgerTerm::Segments] += 1.0;
     let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
     let (dist, hit) = next_boundary(scene, region, p, d);
@@ -89,7 +113,7 @@ pub fn segment_to_boundary(
         batch.hit[i] = hit;
         return None;
     }
-    Some((dist, hit))
+    Some(Flight { p, d, dist, hit, m })
 }
 
 /// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
@@ -101,22 +125,19 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
     let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
     {
-        let Some((dist, hit)) = segment_to_boundary(batch, i, scene, ledger) else {
+        let Some(Flight { p, d, dist, hit, m }) = flight_ahead(batch, i, scene, ledger) else {
             return;
         };
-        let (p, d, region) = (batch.pos[i], batch.dir[i], batch.region[i]);
-        let m = &scene.media[region as usize];
         if super::spectral_flight::applies(scene, m, dist) {
             return super::spectral_flight::track(batch, i, m, dist, hit, ledger);
         }
-        let row = &mut batch.spectrum[i * nb..(i + 1) * nb];
         let mu_bar = if mono {
             m.mu_t_per_mm[batch.bin[i] as usize]
         } else if m.grey {
             // sum_k s_k mu = mu, since the row sums to one
             m.mu_t_per_mm[0]
         } else {
-            dot(row, &m.mu_t_per_mm)
+            dot(&batch.spectrum[i * nb..(i + 1) * nb], &m.mu_t_per_mm)
         };
         let t = if mu_bar > 0.0 {
             -batch.rng[i].uniform_open0().ln() / mu_bar
