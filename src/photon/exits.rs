@@ -140,6 +140,7 @@ impl ExitBatch {
 
     /// Record an exit of photon `photon` carrying `weight` times `spectrum`.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn push(
         &mut self,
         kind: ExitKind,
