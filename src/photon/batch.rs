@@ -151,6 +151,37 @@ impl PhotonBatch {
         i
     }
 
+    /// Overwrite photon `i` with a new photon, every column as `push` sets it (the row
+    /// zeroed for the caller to fill); the scalar engine reuses its one lane so, instead of
+    /// clearing and pushing thirteen columns per photon. Not for hero lanes (`push` them).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn overwrite(
+        &mut self,
+        i: usize,
+        pos: DVec3,
+        dir: DVec3,
+        weight: f64,
+        bin: u16,
+        region: u16,
+        photon: u32,
+        rng: BatchRng,
+    ) {
+        self.pos[i] = pos;
+        self.dir[i] = dir;
+        self.weight[i] = weight;
+        self.row_mut(i).fill(0.0);
+        self.bin[i] = bin;
+        self.region[i] = region;
+        self.fate[i] = Fate::Propagating;
+        self.hit[i] = Hit::None;
+        self.events[i] = 0;
+        self.scatters[i] = 0;
+        self.initial_weight[i] = weight;
+        self.photon[i] = photon;
+        self.rng[i] = rng;
+    }
+
     /// Overwrite photon `d` with photon `k` of `src`, every column (hero lanes included);
     /// its random stream moves here (swapped with `d`'s). The one place besides `push` and
     /// `compact` that lists the columns: refilled lanes use it.

@@ -10,7 +10,8 @@ use super::in_order::InOrder;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::detect::detect;
-use crate::systems::{emit::emit, interact::collide_into, refract::cross, transport::hop};
+use crate::config::Estimator;
+use crate::systems::{emit::emit_photon, interact::collide_into, refract::cross, transport::hop};
 use crate::tally::moments::block_photons;
 use crate::tally::{BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded};
@@ -36,20 +37,23 @@ pub fn trace_batch_scalar(
     exits.reset(scene.grid.bins, first, count, block_photons(run.batch_size));
     exits.batch_id = batch_id;
     scratch.resize(scene.grid.bins, 0.0);
+    // one lane, overwritten by each photon (a hero photon's lanes are pushed afresh)
+    let reuse = scene.run.estimator != Estimator::Hero;
+    photon.clear();
     for g in first..first + count {
         if stop.load(Ordering::Relaxed) {
             return false;
         }
-        photon.clear();
-        emit(photon, scene, g..g + 1, weight_w, exits);
+        if reuse && photon.len() == 1 {
+            emit_photon(photon, Some(0), scene, g, weight_w, exits);
+        } else {
+            photon.clear();
+            emit_photon(photon, None, scene, g, weight_w, exits);
+        }
+        let j = (g - first) as usize;
         loop {
             match photon.fate[0] {
-                Fate::Propagating => hop(
-                    photon,
-                    0,
-                    scene,
-                    &mut exits.ledgers[photon.photon[0] as usize],
-                ),
+                Fate::Propagating => hop(photon, 0, scene, &mut exits.ledgers[j]),
                 Fate::Collided => collide_into(photon, 0, scene, exits, scratch),
                 Fate::AtInterface => cross(photon, 0, scene, exits),
                 Fate::Dead => break,

@@ -19,27 +19,47 @@ pub fn emit(
     weight_w: f64,
     exits: &mut ExitBatch,
 ) {
-    let nb = scene.grid.bins;
     for g in photons {
-        let j = (g - exits.first_photon) as usize;
-        let mut rng = BatchRng::for_photon(scene.run.seed, g);
-        let (si, pos, dir, bin) = sample_start(scene, &mut rng);
-        let src = &scene.sources[si];
-        let i = batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
-        match scene.run.estimator {
-            Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
-            Estimator::Hero => {
-                super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
-            }
-            Estimator::Polychromatic => batch.row_mut(i).copy_from_slice(&src.spectrum),
+        emit_photon(batch, None, scene, g, weight_w, exits);
+    }
+}
+
+/// As `emit` for photon `g` alone, into lane `lane` of `batch` (overwritten; `None`:
+/// appended). A hero photon is always appended (its lanes are pushed).
+#[inline]
+pub fn emit_photon(
+    batch: &mut PhotonBatch,
+    lane: Option<usize>,
+    scene: &Scene,
+    g: u64,
+    weight_w: f64,
+    exits: &mut ExitBatch,
+) {
+    let nb = scene.grid.bins;
+    let j = (g - exits.first_photon) as usize;
+    let mut rng = BatchRng::for_photon(scene.run.seed, g);
+    let (si, pos, dir, bin) = sample_start(scene, &mut rng);
+    let src = &scene.sources[si];
+    let i = match lane {
+        Some(i) if scene.run.estimator != Estimator::Hero => {
+            batch.overwrite(i, pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
+            i
         }
-        let row = &batch.spectrum[i * nb..(i + 1) * nb];
-        let ledger = &mut exits.ledgers[j];
-        ledger[LedgerTerm::Emitted] += weight_w;
-        ledger[LedgerTerm::EmittedPhotons] += super::photon_rate(weight_w, row, &scene.lambda_nm);
-        for (e, s) in exits.emitted_row_mut(j).iter_mut().zip(row) {
-            *e += weight_w * s;
+        _ => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
+    };
+    match scene.run.estimator {
+        Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
+        Estimator::Hero => {
+            super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
         }
+        Estimator::Polychromatic => batch.row_mut(i).copy_from_slice(&src.spectrum),
+    }
+    let row = &batch.spectrum[i * nb..(i + 1) * nb];
+    let ledger = &mut exits.ledgers[j];
+    ledger[LedgerTerm::Emitted] += weight_w;
+    ledger[LedgerTerm::EmittedPhotons] += super::photon_rate(weight_w, row, &scene.lambda_nm);
+    for (e, s) in exits.emitted_row_mut(j).iter_mut().zip(row) {
+        *e += weight_w * s;
     }
 }
 

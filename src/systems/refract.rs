@@ -73,8 +73,8 @@ fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatc
 /// Fresnel's choice at a face from index `n1` into `n2` (`normal` faces against the travel,
 /// as `snell` takes it): the refracted direction, or `None` for reflection, Fresnel's or
 /// total internal reflection past the critical angle (where `snell` has no solution).
-/// Inlined, as `record_exit` is: a call returned its direction through memory.
-#[inline]
+/// Always inlined, as `record_exit` is: a call returned its direction through memory.
+#[inline(always)]
 fn fresnel_choice(
     batch: &mut PhotonBatch,
     i: usize,
@@ -204,7 +204,7 @@ fn strike_surface(
 }
 
 /// Record photon `i` leaving along `dir` as an exit of `kind`.
-#[inline]
+#[inline(always)]
 fn record_exit(batch: &PhotonBatch, i: usize, kind: ExitKind, dir: DVec3, exits: &mut ExitBatch) {
     exits.push(
         kind,
