@@ -140,7 +140,7 @@ impl ExitBatch {
 
     /// Record an exit of photon `photon` carrying `weight` times `spectrum`.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn push(
         &mut self,
         kind: ExitKind,

@@ -57,6 +57,7 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
 }
 
 /// Nothing ahead: the packet leaves the scene, recorded as an escape.
+#[inline(always)]
 fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let w = batch.weight[i];
     let ledger = &mut exits.ledgers[batch.photon[i] as usize];
@@ -95,6 +96,7 @@ fn fresnel_choice(
 /// another body, straight into that body (optical contact: one interface between the two
 /// indices, none between equal ones), with an exit record of the face either way; or
 /// reflect back in.
+#[inline(always)]
 fn leave_body(
     batch: &mut PhotonBatch,
     i: usize,
@@ -129,6 +131,7 @@ fn leave_body(
 }
 
 /// At a face of `body` from the world: refract into the body or reflect off it.
+#[inline(always)]
 fn enter_body(
     batch: &mut PhotonBatch,
     i: usize,
