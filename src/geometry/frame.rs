@@ -111,4 +111,21 @@ mod tests {
         assert_eq!(rotate_to(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
         assert!((rotate_to(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
     }
+
+    #[test]
+    fn rotation_by_sin_cos_is_rotate_to_bit_for_bit() {
+        let mut rng = BatchRng::from_seed(13);
+        for _ in 0..10_000 {
+            let axis = random_unit(&mut rng);
+            let cos_theta = 1.0 - 2.0 * rng.uniform();
+            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+            let (sin_phi, cos_phi) = phi.sin_cos();
+            let a = rotate_to(axis, cos_theta, phi);
+            let b = rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi);
+            assert_eq!(
+                a.to_array().map(f64::to_bits),
+                b.to_array().map(f64::to_bits)
+            );
+        }
+    }
 }

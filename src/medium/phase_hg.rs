@@ -144,6 +144,29 @@ mod tests {
     }
 
     #[test]
+    fn sampled_direction_is_the_polar_then_azimuth_rotation_bit_for_bit() {
+        // the azimuth's sin_cos is taken first now; the draws and the operations are the
+        // ones of rotate_to(incoming, sample_cos(u1), 2 pi u2)
+        let incoming = DVec3::new(0.3, -0.5, 0.8).normalize();
+        for g in [-0.9, 1e-7, 0.75, 0.99] {
+            let hg = HenyeyGreenstein::new(g).unwrap();
+            let mut rng = BatchRng::from_seed(600);
+            let mut want_rng = rng.clone();
+            let mut d = incoming;
+            for _ in 0..10_000 {
+                let got = hg.sample_direction(d, &mut rng);
+                let c = hg.sample_cos(want_rng.uniform());
+                let want = crate::geometry::frame::rotate_to(d, c, 2.0 * PI * want_rng.uniform());
+                assert_eq!(
+                    got.to_array().map(f64::to_bits),
+                    want.to_array().map(f64::to_bits)
+                );
+                d = got;
+            }
+        }
+    }
+
+    #[test]
     fn rejects_unphysical_anisotropy() {
         for g in [-1.0, 1.0, 1.5, -7.0, f64::NAN, f64::INFINITY] {
             let err = HenyeyGreenstein::new(g).unwrap_err();

@@ -344,6 +344,20 @@ mod tests {
     }
 
     #[test]
+    fn an_overwritten_lane_equals_a_pushed_photon() {
+        let mut used = distinct(2, 3);
+        used.hero = Default::default();
+        let (pos, dir) = (DVec3::new(1.0, 2.0, 3.0), DVec3::NEG_Z);
+        let rng = BatchRng::for_photon(9, 4);
+        used.overwrite(1, pos, dir, 0.5, 2, 1, 7, rng.clone());
+        let mut fresh = PhotonBatch::new(3);
+        fresh.push(DVec3::ZERO, DVec3::Z, 1.0, 0, 0, 0, rng.clone());
+        fresh.push(pos, dir, 0.5, 2, 1, 7, rng);
+        assert_eq!(columns(&used, 1), columns(&fresh, 1));
+        assert_eq!(used.rng[1].next_u64(), fresh.rng[1].next_u64());
+    }
+
+    #[test]
     fn compaction_keeps_survivors_in_order() {
         let mut b = PhotonBatch::new(2);
         for k in 0..5 {

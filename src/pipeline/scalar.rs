@@ -7,10 +7,10 @@
 use super::counters::StageCounters;
 use super::driver::RunResult;
 use super::in_order::InOrder;
+use crate::config::Estimator;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::detect::detect;
-use crate::config::Estimator;
 use crate::systems::{emit::emit_photon, interact::collide_into, refract::cross, transport::hop};
 use crate::tally::moments::block_photons;
 use crate::tally::{BatchTally, RunTally};

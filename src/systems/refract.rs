@@ -26,7 +26,8 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
 }
 
 /// Photon `i` at its boundary: escape the scene, leave or enter a body (refracted or
-/// reflected), or meet an opaque surface; survivors then play roulette.
+/// reflected), or meet an opaque surface; survivors then play roulette. The escape, exit
+/// and entry are inlined here (each returned its direction through memory as a call).
 #[inline]
 pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let survived = match batch.hit[i] {
