@@ -30,10 +30,19 @@ pub fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
 /// it rounding errors would compound over long random walks.
 #[inline]
 pub fn rotate_to(axis: DVec3, cos_theta: f64, phi: f64) -> DVec3 {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
+}
+
+/// [`rotate_to`] with the azimuth given by its sine and cosine, the same operations in the
+/// same order (so the same bits). A sampler that calls `sin_cos` before it computes the
+/// polar angle has little live across that call: every register is caller-saved, so a
+/// basis built first would be spilled around it.
+#[inline(always)]
+pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
     let (t, b) = orthonormal_basis(axis);
-    let (sin_phi, cos_phi) = phi.sin_cos();
     (t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta).normalize()
 }
 
@@ -101,5 +110,22 @@ mod tests {
         // Out-of-range cosines from rounding are clamped, not NaN.
         assert_eq!(rotate_to(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
         assert!((rotate_to(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
+    }
+
+    #[test]
+    fn rotation_by_sin_cos_is_rotate_to_bit_for_bit() {
+        let mut rng = BatchRng::from_seed(13);
+        for _ in 0..10_000 {
+            let axis = random_unit(&mut rng);
+            let cos_theta = 1.0 - 2.0 * rng.uniform();
+            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+            let (sin_phi, cos_phi) = phi.sin_cos();
+            let a = rotate_to(axis, cos_theta, phi);
+            let b = rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi);
+            assert_eq!(
+                a.to_array().map(f64::to_bits),
+                b.to_array().map(f64::to_bits)
+            );
+        }
     }
 }

@@ -151,6 +151,37 @@ impl PhotonBatch {
         i
     }
 
+    /// Overwrite photon `i` with a new photon, every column as `push` sets it (the row
+    /// zeroed for the caller to fill); the scalar engine reuses its one lane so, instead of
+    /// clearing and pushing thirteen columns per photon. Not for hero lanes (`push` them).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn overwrite(
+        &mut self,
+        i: usize,
+        pos: DVec3,
+        dir: DVec3,
+        weight: f64,
+        bin: u16,
+        region: u16,
+        photon: u32,
+        rng: BatchRng,
+    ) {
+        self.pos[i] = pos;
+        self.dir[i] = dir;
+        self.weight[i] = weight;
+        self.row_mut(i).fill(0.0);
+        self.bin[i] = bin;
+        self.region[i] = region;
+        self.fate[i] = Fate::Propagating;
+        self.hit[i] = Hit::None;
+        self.events[i] = 0;
+        self.scatters[i] = 0;
+        self.initial_weight[i] = weight;
+        self.photon[i] = photon;
+        self.rng[i] = rng;
+    }
+
     /// Overwrite photon `d` with photon `k` of `src`, every column (hero lanes included);
     /// its random stream moves here (swapped with `d`'s). The one place besides `push` and
     /// `compact` that lists the columns: refilled lanes use it.
@@ -310,6 +341,20 @@ mod tests {
         let (mut a, mut b) = streams;
         assert_eq!(dst.rng[0].next_u64(), a.next_u64());
         assert_eq!(dst.rng[2].next_u64(), b.next_u64());
+    }
+
+    #[test]
+    fn an_overwritten_lane_equals_a_pushed_photon() {
+        let mut used = distinct(2, 3);
+        used.hero = Default::default();
+        let (pos, dir) = (DVec3::new(1.0, 2.0, 3.0), DVec3::NEG_Z);
+        let rng = BatchRng::for_photon(9, 4);
+        used.overwrite(1, pos, dir, 0.5, 2, 1, 7, rng.clone());
+        let mut fresh = PhotonBatch::new(3);
+        fresh.push(DVec3::ZERO, DVec3::Z, 1.0, 0, 0, 0, rng.clone());
+        fresh.push(pos, dir, 0.5, 2, 1, 7, rng);
+        assert_eq!(columns(&used, 1), columns(&fresh, 1));
+        assert_eq!(used.rng[1].next_u64(), fresh.rng[1].next_u64());
     }
 
     #[test]

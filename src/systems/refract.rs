@@ -26,7 +26,8 @@ pub fn refract(batch: &mut PhotonBatch, scene: &Scene, exits: &mut ExitBatch) {
 }
 
 /// Photon `i` at its boundary: escape the scene, leave or enter a body (refracted or
-/// reflected), or meet an opaque surface; survivors then play roulette.
+/// reflected), or meet an opaque surface; survivors then play roulette. The escape, exit
+/// and entry are inlined here (each returned its direction through memory as a call).
 #[inline]
 pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let survived = match batch.hit[i] {
@@ -57,6 +58,7 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
 }
 
 /// Nothing ahead: the packet leaves the scene, recorded as an escape.
+#[inline(always)]
 fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
     let w = batch.weight[i];
     let ledger = &mut exits.ledgers[batch.photon[i] as usize];
@@ -73,6 +75,8 @@ fn escape(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatc
 /// Fresnel's choice at a face from index `n1` into `n2` (`normal` faces against the travel,
 /// as `snell` takes it): the refracted direction, or `None` for reflection, Fresnel's or
 /// total internal reflection past the critical angle (where `snell` has no solution).
+/// Always inlined, as `record_exit` is: a call returned its direction through memory.
+#[inline(always)]
 fn fresnel_choice(
     batch: &mut PhotonBatch,
     i: usize,
@@ -93,6 +97,7 @@ fn fresnel_choice(
 /// another body, straight into that body (optical contact: one interface between the two
 /// indices, none between equal ones), with an exit record of the face either way; or
 /// reflect back in.
+#[inline(always)]
 fn leave_body(
     batch: &mut PhotonBatch,
     i: usize,
@@ -127,6 +132,7 @@ fn leave_body(
 }
 
 /// At a face of `body` from the world: refract into the body or reflect off it.
+#[inline(always)]
 fn enter_body(
     batch: &mut PhotonBatch,
     i: usize,
@@ -202,6 +208,7 @@ fn strike_surface(
 }
 
 /// Record photon `i` leaving along `dir` as an exit of `kind`.
+#[inline(always)]
 fn record_exit(batch: &PhotonBatch, i: usize, kind: ExitKind, dir: DVec3, exits: &mut ExitBatch) {
     exits.push(
         kind,
