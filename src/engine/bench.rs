@@ -38,6 +38,8 @@ pub struct BenchCell {
     pub segments_per_s: f64,
     /// Seconds of the measurement.
     pub wall_s: f64,
+    /// CPU time per photon packet, every thread of the process together, ns.
+    pub cpu_ns_per_photon: f64,
     /// Mean live photons per transport step over the lane width (pipeline only).
     pub occupancy: Option<f64>,
 }
@@ -58,6 +60,8 @@ pub struct BenchReport {
     pub pipeline_over_scalar_1_thread: f64,
     /// Pipeline over scalar photons/s, `threads` threads.
     pub pipeline_over_scalar_n_threads: f64,
+    /// Scalar over pipeline CPU time per photon, 1 thread (above 1: the pipeline costs less).
+    pub pipeline_over_scalar_cpu_1_thread: f64,
     /// Pipeline on `threads` over 1 thread.
     pub pipeline_n_over_1: f64,
     /// Scalar on `threads` over 1 thread.
@@ -90,7 +94,9 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
     let mut best: Vec<Option<BenchCell>> = vec![None; plan.len()];
     for _ in 0..repeat {
         for (i, &(engine, threads)) in plan.iter().enumerate() {
+            let cpu0 = super::cpu_time::process_cpu_s();
             let r = trace(&scene, TraceOptions::new(engine, threads));
+            let cpu_s = super::cpu_time::process_cpu_s() - cpu0;
             let t = &r.tally;
             let cell = BenchCell {
                 engine,
@@ -99,6 +105,7 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
                 interactions_per_s: t.ledger_value(LedgerTerm::Collisions) / r.wall_s,
                 segments_per_s: t.ledger_value(LedgerTerm::Segments) / r.wall_s,
                 wall_s: r.wall_s,
+                cpu_ns_per_photon: cpu_s * 1e9 / t.photons as f64,
                 occupancy: occupancy(&r.counters.transport, scene.run.batch_size),
             };
             if best[i]
@@ -111,12 +118,14 @@ pub fn bench(req: &BenchRequest) -> Result<BenchReport, Error> {
     }
     let cells: Vec<BenchCell> = best.into_iter().map(|c| c.expect("measured")).collect();
     let rate = |i: usize| cells[i].photons_per_s;
+    let cpu = |i: usize| cells[i].cpu_ns_per_photon;
     Ok(BenchReport {
         scene: scene.name.clone(),
         photons: req.photons,
         repeat,
         pipeline_over_scalar_1_thread: rate(0) / rate(1),
         pipeline_over_scalar_n_threads: rate(2) / rate(3),
+        pipeline_over_scalar_cpu_1_thread: cpu(1) / cpu(0),
         pipeline_n_over_1: rate(2) / rate(0),
         scalar_n_over_1: rate(3) / rate(1),
         cells,
@@ -140,19 +149,26 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "{:<10} {:>8} {:>14} {:>16} {:>14} {:>10}",
-            "engine", "threads", "photons/s", "interactions/s", "segments/s", "occupancy"
+            "{:<10} {:>8} {:>14} {:>16} {:>14} {:>10} {:>14}",
+            "engine",
+            "threads",
+            "photons/s",
+            "interactions/s",
+            "segments/s",
+            "occupancy",
+            "CPU ns/photon"
         );
         for c in &self.cells {
             let _ = writeln!(
                 s,
-                "{:<10} {:>8} {:>14.4e} {:>16.4e} {:>14.4e} {:>10}",
+                "{:<10} {:>8} {:>14.4e} {:>16.4e} {:>14.4e} {:>10} {:>14.1}",
                 c.engine.name(),
                 c.threads,
                 c.photons_per_s,
                 c.interactions_per_s,
                 c.segments_per_s,
-                c.occupancy.map_or("-".to_string(), |o| format!("{o:.3}"))
+                c.occupancy.map_or("-".to_string(), |o| format!("{o:.3}")),
+                c.cpu_ns_per_photon
             );
         }
         let n = self.cells.last().map_or(1, |c| c.threads);
@@ -160,6 +176,13 @@ impl BenchReport {
             s,
             "pipeline/scalar: {:.3} (1 thread), {:.3} ({n} threads); {n}/1 threads: pipeline {:.3}, scalar {:.3}",
             self.pipeline_over_scalar_1_thread, self.pipeline_over_scalar_n_threads, self.pipeline_n_over_1, self.scalar_n_over_1
+        );
+        // the scalar engine's collector is a thread of its own, so its wall-clock rate on
+        // `--threads 1` is that of two threads; per CPU second the engines compare fairly
+        let _ = writeln!(
+            s,
+            "pipeline/scalar by CPU time per photon (1 thread): {:.3}",
+            self.pipeline_over_scalar_cpu_1_thread
         );
         s
     }

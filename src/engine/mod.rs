@@ -5,6 +5,7 @@
 
 pub mod bench;
 pub mod choice;
+pub mod cpu_time;
 pub mod progress;
 pub mod trace;
 
