@@ -16,9 +16,7 @@ pub const C1_W_M2: f64 = 3.741_771_852e-16;
 
 /// Spectral exitance of a black body at `t_k` (K), W m^-2 per nm of wavelength.
 pub fn planck_exitance_w_per_m2_nm(lambda_nm: f64, t_k: f64) -> f64 {
-    let l = lambda_nm * 1e-9;
-    // exp_m1 keeps precision where c2 / (lambda T) is small (long wavelengths, hot bodies).
-    C1_W_M2 / l.powi(5) / (C2_M_K / (l * t_k)).exp_m1() * 1e-9
+    exitance_and_log_slope(lambda_nm, t_k).0
 }
 
 /// The black body at `t_k` on the 1 nm grid, W m^-2 per nm.
@@ -26,11 +24,13 @@ pub fn planckian_spd(t_k: f64) -> Spd1nm {
     Spd1nm::from_fn(|w| planck_exitance_w_per_m2_nm(w, t_k))
 }
 
-/// The spectral exitance of [`planck_exitance_w_per_m2_nm`] (the same bits) and its
-/// derivative with respect to ln T, both W m^-2 per nm.
+/// The spectral exitance of a black body at `t_k` (K) and its derivative with respect to
+/// ln T, both W m^-2 per nm (Planck's law, written once for both).
+#[inline]
 fn exitance_and_log_slope(lambda_nm: f64, t_k: f64) -> (f64, f64) {
     let l = lambda_nm * 1e-9;
     let x = C2_M_K / (l * t_k);
+    // exp_m1 keeps precision where c2 / (lambda T) is small (long wavelengths, hot bodies).
     let em1 = x.exp_m1();
     let b = C1_W_M2 / l.powi(5) / em1 * 1e-9;
     // dB / d ln T = B x e^x / (e^x - 1), and e^x / (e^x - 1) = 1 + 1 / (e^x - 1)
