@@ -226,15 +226,22 @@ impl PhaseTableSet {
         let f = &self.nodes[k * n..(k + 1) * n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
         // searched between the guide entries that bracket u
-        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
-        let base = k * (GUIDE + 1);
-        let (a, b) = (
-            self.guide[base + g] as usize,
-            self.guide[base + g + 1] as usize,
-        );
+        let (a, b) = self.guide_bracket(k, u);
         let j = (a + f[a..b].partition_point(|v| v.cdf <= u)).clamp(1, n - 1) - 1;
         let (c, t) = invert_cell(f[j], f[j + 1], (self.cos[j], self.cos[j + 1]), u);
         (c, (j, t))
+    }
+
+    /// The nodes of bin `k` between which the cell holding `u` lies: the guide entries that
+    /// bracket `u` (what [`Self::sample_located`] searches and [`Self::prefetch`] warms).
+    #[inline]
+    fn guide_bracket(&self, k: usize, u: f64) -> (usize, usize) {
+        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
+        let base = k * (GUIDE + 1);
+        (
+            self.guide[base + g] as usize,
+            self.guide[base + g + 1] as usize,
+        )
     }
 
     /// Asks the cache for the nodes [`Self::sample_located`] will read for bin `k` and the
@@ -242,8 +249,7 @@ impl PhaseTableSet {
     #[inline]
     pub fn prefetch(&self, k: usize, u: f64) {
         let n = self.cos.len();
-        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
-        let a = self.guide[k * (GUIDE + 1) + g] as usize;
+        let (a, _) = self.guide_bracket(k, u);
         let node = &self.nodes[k * n + a.max(1) - 1];
         // SAFETY: a prefetch reads nothing and cannot fault; SSE is in every x86-64
         #[cfg(target_arch = "x86_64")]
