@@ -44,12 +44,11 @@ pub fn trace_batch_scalar(
         if stop.load(Ordering::Relaxed) {
             return false;
         }
-        if reuse && photon.len() == 1 {
-            emit_photon(photon, Some(0), scene, g, weight_w, exits);
-        } else {
+        let lane = (reuse && photon.len() == 1).then_some(0);
+        if lane.is_none() {
             photon.clear();
-            emit_photon(photon, None, scene, g, weight_w, exits);
         }
+        emit_photon(photon, lane, scene, g, weight_w, exits);
         let j = (g - first) as usize;
         loop {
             match photon.fate[0] {

@@ -25,7 +25,7 @@ pub fn emit(
 }
 
 /// As `emit` for photon `g` alone, into lane `lane` of `batch` (overwritten; `None`:
-/// appended). A hero photon is always appended (its lanes are pushed).
+/// appended). A hero photon must be appended (its lanes are pushed).
 #[inline]
 pub fn emit_photon(
     batch: &mut PhotonBatch,
@@ -40,12 +40,16 @@ pub fn emit_photon(
     let mut rng = BatchRng::for_photon(scene.run.seed, g);
     let (si, pos, dir, bin) = sample_start(scene, &mut rng);
     let src = &scene.sources[si];
+    debug_assert!(
+        lane.is_none() || scene.run.estimator != Estimator::Hero,
+        "hero lanes are pushed, never overwritten"
+    );
     let i = match lane {
-        Some(i) if scene.run.estimator != Estimator::Hero => {
+        Some(i) => {
             batch.overwrite(i, pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
             i
         }
-        _ => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
+        None => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
     };
     match scene.run.estimator {
         Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
