@@ -66,7 +66,13 @@ fn the_mcml_slab_is_studied_by_its_reflectance_and_transmittance() {
         .collect();
     assert_eq!(
         methods,
-        ["poly-hg-1", "poly-st-hg-1", "mono-hg-1", "hero-hg-1"]
+        [
+            "poly-hg-1",
+            "poly-st-hg-1",
+            "mono-hg-1",
+            "mono-wt-hg-1",
+            "hero-hg-1"
+        ]
     );
     // the reference against van de Hulst's Rd = 0.09739 and Tt = 0.66096 (its standard
     // error is the jackknife's; the published values carry 5e-6)
@@ -95,8 +101,8 @@ fn the_mcml_slab_is_studied_by_its_reflectance_and_transmittance() {
     assert!(stdout.contains("winner for Tt"), "{stdout}");
     let rungs = std::fs::read_to_string(out.join("rungs.csv")).unwrap();
     assert!(rungs.starts_with("method,spectral,phase,bins,photons,seeds,wall_s,rms_Rd,rms_Tt,"));
-    // 4 methods x 2 rungs
-    assert_eq!(rungs.lines().count(), 1 + 8);
+    // 5 methods x 2 rungs
+    assert_eq!(rungs.lines().count(), 1 + 10);
     for f in ["study.csv", "speed_accuracy.png", "speed_accuracy.svg"] {
         assert!(out.join(f).is_file(), "{f}");
     }
@@ -121,8 +127,8 @@ fn the_fluorescent_slab_adds_the_colour_of_each_side() {
     assert_eq!(code, 0, "{err}");
     let j = json(&out);
     assert_eq!(keys(&j), ["Rd", "xy_r", "Tt", "xy_t"]);
-    // grains: Mie tables and HG at Mie's g, 4 spectral methods each, one bin count
-    assert_eq!(j["methods"].as_array().unwrap().len(), 8);
+    // grains: Mie tables and HG at Mie's g, 5 spectral methods each, one bin count
+    assert_eq!(j["methods"].as_array().unwrap().len(), 10);
     // the reflected light is yellower (larger x) than the transmitted: the beam's blue goes
     // mostly straight through, the re-emitted yellow leaves both faces
     let x = |i: usize| {

@@ -61,6 +61,9 @@ pub struct RunConfig {
     /// How polychromatic packets sample their free flights.
     #[serde(default)]
     pub flight: Flight,
+    /// How a monochromatic photon's collision takes the medium's absorption.
+    #[serde(default)]
+    pub absorption: Absorption,
     /// Hero estimator only: wavelengths per packet (4 or 8).
     #[serde(default = "default_hero_lanes")]
     pub hero_lanes: u32,
@@ -99,6 +102,7 @@ impl Default for RunConfig {
             roulette_survival: default_roulette_survival(),
             batch_size: default_batch_size(),
             flight: Flight::default(),
+            absorption: Absorption::default(),
             hero_lanes: default_hero_lanes(),
         }
     }
@@ -128,6 +132,19 @@ pub enum Flight {
     Exact,
     /// Distance from the medium's majorant, null collisions, bins reweighted by ratios.
     SpectralTracking,
+}
+
+/// How a monochromatic photon's collision takes the medium's absorption (docs/model.md,
+/// "Absorption by weight"). Polychromatic packets always take it by weight.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Absorption {
+    /// The analog game: scattered, re-emitted or absorbed with their probabilities.
+    #[default]
+    Analog,
+    /// Survival weighting (implicit capture): the weight keeps the surviving albedo, the
+    /// rest is heat, and the photon scatters or re-emits; roulette ends it.
+    Weighted,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -29,7 +29,7 @@ pub use source::{CollimatedArea, Source, SourceShape};
 pub use surface::OpaqueSurface;
 
 use crate::colour::BinnedCmf;
-use crate::config::{Estimator, Flight};
+use crate::config::{Absorption, Estimator, Flight};
 use crate::geometry::{Face, Shape};
 use crate::medium::Medium;
 use crate::spectrum::SpectralGrid;
@@ -47,6 +47,9 @@ pub struct RunSettings {
     pub roulette_survival: f64,
     pub batch_size: u32,
     pub flight: Flight,
+    /// Monochromatic collisions: analog or by weight (polychromatic packets: always by
+    /// weight; hero packets: analog only, checked at build).
+    pub absorption: Absorption,
     /// Wavelengths per hero packet (4 or 8; used by the hero estimator only).
     pub hero_lanes: usize,
     /// Book the loss split's ledger terms (`photon::ledger_term::LOSS_SPLIT`): set where a

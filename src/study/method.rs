@@ -56,7 +56,14 @@ pub fn spectral_axis() -> Vec<Spectral> {
                     run: &[("flight", "spectral_tracking")],
                 },
             ],
-            Estimator::Monochromatic => vec![one("mono")],
+            Estimator::Monochromatic => vec![
+                one("mono"),
+                Spectral {
+                    label: "mono-wt",
+                    estimator,
+                    run: &[("absorption", "weighted")],
+                },
+            ],
             Estimator::Hero => vec![one("hero")],
         }
     };

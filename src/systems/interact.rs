@@ -2,12 +2,12 @@
 //! fluoresces or is absorbed. Polychromatic: scatter with probability S / (S + F), weight
 //! times (S + F), the chosen spectrum renormalised; absorbed power that is not re-emitted
 //! (binder absorption, Stokes loss, QY < 1) goes to heat. Monochromatic: the analog game per
-//! bin. The scattering direction comes from the medium's phase model: per-bin Mie tables
+//! bin, or survival weighting (`weighted_collision`). The scattering direction comes from the medium's phase model: per-bin Mie tables
 //! sample the mixture over the scattered spectrum and reweight its bins
 //! (medium/phase_model.rs).
 
 use super::roulette::after_event;
-use crate::config::Estimator;
+use crate::config::{Absorption, Estimator};
 use crate::fluorescence::YieldMatrix;
 use crate::geometry::sampling::sample_isotropic;
 use crate::medium::Medium;
@@ -19,7 +19,7 @@ use crate::tally::LedgerTerm;
 
 /// What a collision did to the packet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Outcome {
+pub(super) enum Outcome {
     Scattered,
     Fluoresced,
     Absorbed,
@@ -81,7 +81,9 @@ pub fn collide(
     ledger[LedgerTerm::Collisions] += 1.0;
     let m = &scene.media[batch.region[i] as usize];
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    let (outcome, heat_w) = if mono {
+    let (outcome, heat_w) = if mono && scene.run.absorption == Absorption::Weighted {
+        super::weighted_collision::weighted_outcome(batch, i, scene, m, ledger)
+    } else if mono {
         analog_outcome(batch, i, scene, m, ledger)
     } else {
         split_outcome(batch, i, m, scene.run.loss_split, ledger, scratch)
@@ -144,7 +146,7 @@ fn analog_outcome(
 
 /// Monochromatic re-emission: a new bin from the yield row; the weight keeps QY times the
 /// Stokes ratio, the rest is heat (returned, W).
-fn fluoresce_in_bin(
+pub(super) fn fluoresce_in_bin(
     batch: &mut PhotonBatch,
     i: usize,
     scene: &Scene,

@@ -12,6 +12,7 @@ pub mod roulette;
 pub mod spectral_flight;
 pub mod surface_fluorescence;
 pub mod transport;
+pub mod weighted_collision;
 
 use crate::constants::HC_W_S_NM;
 

@@ -108,6 +108,19 @@ pub fn run_case_as(
     engine: Engine,
     estimators: Option<&[Estimator]>,
 ) -> Result<CaseResult, Error> {
+    run_case_with(path, photons, threads, engine, estimators, &[])
+}
+
+/// As `run_case_as`, every traced scene edited by `overrides` as well (`KEY=VALUE`, as
+/// `--set` takes them), e.g. `run.absorption="weighted"` to check an option of an estimator.
+pub fn run_case_with(
+    path: &Path,
+    photons: Option<u64>,
+    threads: usize,
+    engine: Engine,
+    estimators: Option<&[Estimator]>,
+    overrides: &[String],
+) -> Result<CaseResult, Error> {
     let start = Instant::now();
     let file = path.display().to_string();
     let loaded = case_config(path, photons)?;
@@ -124,7 +137,8 @@ pub fn run_case_as(
         (None, Some(e)) if !e.is_empty() => e,
         _ => vec![cfg.run.estimator],
     };
-    let base = photons_override(photons);
+    let mut base = photons_override(photons);
+    base.extend_from_slice(overrides);
     let scene_for = |e: Estimator| -> Result<crate::scene::Scene, Error> {
         let mut ov = base.clone();
         ov.push(format!("run.estimator=\"{}\"", label_long(e)));

@@ -22,7 +22,7 @@ use super::entities::{self, Tables};
 use super::field::{fail, FieldError};
 use super::names;
 use super::{RunSettings, Scene};
-use crate::config::{Config, LoadedConfig, RunConfig};
+use crate::config::{Absorption, Config, Estimator, LoadedConfig, RunConfig};
 use crate::error::Error;
 use crate::tally::TallyLayout;
 
@@ -170,6 +170,14 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
             format!("= {}: must be 4 or 8", r.hero_lanes),
         );
     }
+    if r.absorption == Absorption::Weighted && r.estimator == Estimator::Hero {
+        return fail(
+            "run.absorption",
+            "= \"weighted\": the hero estimator's lanes take absorption by the hero's analog \
+             outcome; use it with the monochromatic estimator (polychromatic packets are always \
+             weighted)",
+        );
+    }
     Ok(RunSettings {
         photons: r.photons,
         seed: r.seed,
@@ -179,6 +187,7 @@ fn run_settings(r: &RunConfig) -> Result<RunSettings, FieldError> {
         roulette_survival: r.roulette_survival,
         batch_size: r.batch_size,
         flight: r.flight,
+        absorption: r.absorption,
         hero_lanes: r.hero_lanes as usize,
         loss_split: false,
     })

@@ -1,0 +1,149 @@
+//! A monochromatic collision taken by weight (`run.absorption = "weighted"`; docs/model.md,
+//! "Absorption by weight"): survival weighting, MCML's way. The photon keeps the share of
+//! its weight that survives the collision, the rest is heat, and it always goes on,
+//! scattered or re-emitted; roulette ends it once its weight is small. No photon dies by
+//! absorption, so none of the variance of the analog game's absorb-or-survive draw is left.
+
+use super::interact::{book_heat_split, fluoresce_in_bin, Outcome};
+use crate::medium::Medium;
+use crate::photon::exits::BatchLedger;
+use crate::photon::PhotonBatch;
+use crate::scene::Scene;
+
+/// The collision of photon `i` (in bin k) taken by weight: of its weight w the share
+/// r = a_k + b'_k survives (a the scattering albedo, b' the phosphor albedo where the
+/// phosphor re-emits in bin k, else 0), w (1 - r) is heat; it scatters with probability
+/// a_k / r, else re-emits. Returns the outcome and the heat (W), re-emission's Stokes and
+/// quantum-yield loss included. Unbiased: the expected weight leaving in each way, w a_k
+/// scattered and w b'_k re-emitted, is the analog game's.
+pub(super) fn weighted_outcome(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    m: &Medium,
+    ledger: &mut BatchLedger,
+) -> (Outcome, f64) {
+    let k = batch.bin[i] as usize;
+    let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
+    let fl = (m.fluorescence.as_ref()).filter(|fl| fl.quantum_yield[k] > 0.0);
+    let re = if fl.is_some() { b } else { 0.0 };
+    // the albedos sum to one up to rounding: the weight never grows
+    let kept = (a + re).min(1.0);
+    let w = batch.weight[i];
+    let heat_w = w * (1.0 - kept);
+    if scene.run.loss_split {
+        // the host's share, and the fluorophore's where it does not re-emit
+        book_heat_split(ledger, w * m.binder_albedo[k], w * (b - re), 0.0);
+    }
+    if !(kept > 0.0) {
+        return (Outcome::Absorbed, w);
+    }
+    batch.weight[i] = w * kept;
+    // a draw only where both ways are open
+    let scatters = re == 0.0 || (a > 0.0 && batch.rng[i].uniform() * kept < a);
+    match fl {
+        Some(fl) if !scatters => {
+            let stokes_w = fluoresce_in_bin(batch, i, scene, fl, ledger);
+            (Outcome::Fluoresced, heat_w + stokes_w)
+        }
+        _ => (Outcome::Scattered, heat_w),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::photon::{ExitBatch, Fate, PhotonBatch};
+    use crate::scene::test_support::scene_from_toml;
+    use crate::scene::Scene;
+    use crate::stats::chi2::chi2_test;
+    use crate::systems::interact::interact;
+    use crate::tally::LedgerTerm;
+    use glam::DVec3;
+
+    /// Binder absorption 1, scattering 3, phosphor absorption 2 per mm, QY 0.8.
+    fn scene() -> Scene {
+        scene_from_toml(
+            r#"
+[run]
+estimator = "monochromatic"
+absorption = "weighted"
+roulette_weight = 0.0
+[grid]
+lo_nm = 400.0
+hi_nm = 700.0
+bins = 30
+[source.beam]
+kind = "pencil"
+position_mm = [0.0, 0.0, 2.0]
+direction = [0.0, 0.0, -1.0]
+power_w = 1.0
+spectrum = { gaussian = { peak_nm = 450.0, fwhm_nm = 20.0 } }
+[body.slab]
+shape = "slab"
+z_min_mm = 0.0
+z_max_mm = 1.0
+refractive_index = 1.0
+absorption_per_mm = 1.0
+[body.slab.scattering]
+mu_s_per_mm = 3.0
+g = 0.0
+fluorophore_absorption_per_mm = 2.0
+[body.slab.scattering.fluorescence]
+quantum_yield = 0.8
+yield_matrix = { parametric = { emission_peak_nm = 560.0, emission_fwhm_nm = 80.0, reference_excitation_nm = 450.0, peak_shift_per_nm = 0.3 } }
+"#,
+        )
+    }
+
+    #[test]
+    fn survivors_split_by_albedo_and_the_rest_is_heat() {
+        let scene = scene();
+        let m = &scene.media[1];
+        let k = 3;
+        let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
+        let kept = a + b;
+        assert!(kept < 0.95, "the binder absorbs: kept {kept}");
+        let n = 50_000;
+        let mut batch = PhotonBatch::new(scene.grid.bins);
+        for p in 0..n as u64 {
+            let rng = crate::rng::BatchRng::for_photon(9, p);
+            let i = batch.push(
+                DVec3::new(0.0, 0.0, 0.5),
+                DVec3::NEG_Z,
+                1.0,
+                k as u16,
+                1,
+                0,
+                rng,
+            );
+            batch.row_mut(i)[k] = 1.0;
+            batch.fate[i] = Fate::Collided;
+        }
+        let mut exits = ExitBatch::default();
+        exits.reset(scene.grid.bins, 0, 1, 1);
+        interact(&mut batch, &scene, &mut exits, &mut Vec::new());
+        let fl = m.fluorescence.as_ref().unwrap();
+        let (mut scattered, mut heat) = (0.0, 0.0);
+        for i in 0..n {
+            // no photon dies: each goes on with the surviving share of its weight
+            assert_ne!(batch.fate[i], Fate::Dead);
+            heat += 1.0 - kept;
+            let j = batch.bin[i] as usize;
+            let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
+            if batch.weight[i] == kept {
+                scattered += 1.0;
+            } else {
+                // re-emitted: the survivor's weight times QY times the Stokes ratio
+                assert!((batch.weight[i] - kept * factor).abs() < 1e-15);
+                heat += kept * (1.0 - factor);
+            }
+        }
+        let ledger = exits.ledgers[0];
+        assert!((ledger[LedgerTerm::Heat] - heat).abs() < 1e-9 * heat);
+        let p = a / kept;
+        let obs = [scattered, n as f64 - scattered];
+        let exp = [n as f64 * p, n as f64 * (1.0 - p)];
+        let r = chi2_test(&obs, &exp, 5.0, 0.01, 1);
+        assert!(r.passed, "{}", r.table);
+    }
+}
