@@ -11,9 +11,10 @@
 
 use super::counters::StageCounters;
 use super::trace::{count, step as wavefront_step};
+use crate::config::Estimator;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
-use crate::systems::emit::emit;
+use crate::systems::emit::{emit, emit_photon};
 use crate::tally::moments::block_photons;
 use std::time::Instant;
 
@@ -104,40 +105,57 @@ impl<'s> Lanes<'s> {
         self.holes
             .extend((0..self.lanes.len()).filter(|&i| self.lanes.fate[i] == Fate::Dead));
         let room = self.holes.len() + (self.width - self.lanes.len());
+        // hero lanes are pushed, never overwritten: those photons go through `fresh`
+        let in_place = self.scene.run.estimator != Estimator::Hero;
         self.fresh.clear();
         let t = Instant::now();
-        while self.fresh.len() < room {
+        let mut emitted = 0;
+        while emitted < room {
             let Some(r) = self.emitting_slot(claim, spare) else {
                 break;
             };
             let f = self.flights[r].as_mut().expect("emitting slot in flight");
-            let n = ((room - self.fresh.len()) as u64).min(f.end - f.next);
-            let from = self.fresh.len();
-            emit(
-                &mut self.fresh,
-                self.scene,
-                f.next..f.next + n,
-                self.weight_w,
-                &mut f.exits,
-            );
-            for k in from..self.fresh.len() {
-                let j = self.fresh.photon[k] as usize;
-                let tag = r * self.batch_size as usize + j;
-                self.staging.ledgers[tag] = f.exits.ledgers[j];
-                self.fresh.photon[k] = tag as u32;
+            let n = ((room - emitted) as u64).min(f.end - f.next);
+            let tag0 = r * self.batch_size as usize;
+            if in_place {
+                for (k, g) in (emitted..).zip(f.next..f.next + n) {
+                    let lane = self.holes.get(k).copied();
+                    let (scene, w) = (self.scene, self.weight_w);
+                    emit_photon(&mut self.lanes, lane, scene, g, w, &mut f.exits);
+                    let i = lane.unwrap_or(self.lanes.len() - 1);
+                    let j = self.lanes.photon[i] as usize;
+                    self.staging.ledgers[tag0 + j] = f.exits.ledgers[j];
+                    self.lanes.photon[i] = (tag0 + j) as u32;
+                }
+            } else {
+                let from = self.fresh.len();
+                emit(
+                    &mut self.fresh,
+                    self.scene,
+                    f.next..f.next + n,
+                    self.weight_w,
+                    &mut f.exits,
+                );
+                for k in from..self.fresh.len() {
+                    let j = self.fresh.photon[k] as usize;
+                    self.staging.ledgers[tag0 + j] = f.exits.ledgers[j];
+                    self.fresh.photon[k] = (tag0 + j) as u32;
+                }
             }
+            emitted += n as usize;
             f.next += n;
             f.live += n;
         }
-        counters.emission.record(t, self.fresh.len());
+        counters.emission.record(t, emitted);
         let t = Instant::now();
         self.place_fresh();
+        self.live += emitted - self.fresh.len();
         // after the run's last emission the lanes drain: compact as a lone batch would
         let dead = self.lanes.len() - self.live;
         if 4 * dead > self.lanes.len() {
             self.lanes.compact();
         }
-        counters.lanes.record(t, self.fresh.len());
+        counters.lanes.record(t, emitted);
     }
 
     /// The ring slot to emit from: the emitting batch while it has photons left, else a new
@@ -176,7 +194,7 @@ impl<'s> Lanes<'s> {
         Some(r)
     }
 
-    /// Move the fresh photons into the dead lanes, then append the rest.
+    /// Move the fresh (hero) photons into the dead lanes, then append the rest.
     fn place_fresh(&mut self) {
         let n = self.fresh.len();
         for k in 0..n {

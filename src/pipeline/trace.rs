@@ -16,7 +16,8 @@ pub(crate) fn count(batch: &PhotonBatch, fate: Fate) -> usize {
 
 /// One wavefront step of the `live` photons of `batch`: transport, interaction of the
 /// collided, refraction of those on a boundary; ledgers and exits go to `exits` (indexed by
-/// `batch.photon`). Returns the photons still alive.
+/// `batch.photon`). The caller counts the dead (the streaming lanes do so as they retire
+/// them), so the step makes no pass of its own over the batch.
 pub(crate) fn step(
     batch: &mut PhotonBatch,
     scene: &Scene,
@@ -24,21 +25,20 @@ pub(crate) fn step(
     scratch: &mut Vec<f64>,
     counters: &mut StageCounters,
     live: usize,
-) -> usize {
+) {
     let t = Instant::now();
-    transport(batch, scene, &mut exits.ledgers);
+    // every live photon starts a step propagating and ends its flight collided or on a
+    // boundary (a packet that dies in flight, its spectrum gone, is counted on a boundary)
+    let collided = transport(batch, scene, &mut exits.ledgers);
     counters.transport.record(t, live);
 
-    let collided = count(batch, Fate::Collided);
     let t = Instant::now();
     interact(batch, scene, exits, scratch);
     counters.particle_interaction.record(t, collided);
 
     let t = Instant::now();
-    let at_interface = count(batch, Fate::AtInterface);
     refract(batch, scene, exits);
-    counters.interface_refraction.record(t, at_interface);
-    batch.len() - count(batch, Fate::Dead)
+    counters.interface_refraction.record(t, live - collided);
 }
 
 /// Trace `batch` to extinction, recording exits (ordered by photon) and each photon's
@@ -70,7 +70,8 @@ pub fn trace_batch_until(
         if stop.load(Ordering::Relaxed) {
             return false;
         }
-        live = step(batch, scene, exits, scratch, counters, live);
+        step(batch, scene, exits, scratch, counters, live);
+        live = batch.len() - count(batch, Fate::Dead);
         // dead photons cost a skipped branch, moving 64-bin rows costs more: compact only
         // when a quarter of the batch is dead (this depends on the batch alone: deterministic)
         if live == 0 {

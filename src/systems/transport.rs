@@ -55,13 +55,16 @@ pub fn next_boundary(scene: &Scene, region: u16, p: DVec3, d: DVec3) -> (f64, Hi
 }
 
 /// Move every propagating photon to its collision or boundary (`ledgers`: the batch's
-/// ledger per photon).
-pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLedger]) {
+/// ledger per photon). Returns how many collided (the rest stand on a boundary).
+pub fn transport(batch: &mut PhotonBatch, scene: &Scene, ledgers: &mut [BatchLedger]) -> usize {
+    let mut collided = 0;
     for i in 0..batch.len() {
         if batch.fate[i] == Fate::Propagating {
             hop(batch, i, scene, &mut ledgers[batch.photon[i] as usize]);
+            collided += (batch.fate[i] == Fate::Collided) as usize;
         }
     }
+    collided
 }
 
 /// Start segment `i`'s flight, booked in its `ledger`: the boundary ahead, and where the
