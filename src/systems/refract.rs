@@ -114,8 +114,9 @@ fn leave_body(
     let ledger = &mut exits.ledgers[batch.photon[i] as usize];
     let (n1, n2) = interface_indices(batch, i, scene, body + 1, into, ledger);
     let d = batch.dir[i];
-    let t = if into != WORLD && n1 == n2 {
-        // matched indices in contact: no interface, the direction is kept exactly
+    let t = if n1 == n2 {
+        // matched indices (into the world or a body in contact): no interface, no draw,
+        // the direction kept exactly
         Some(d)
     } else {
         let cos_i = d.dot(normal).clamp(0.0, 1.0);
@@ -145,7 +146,13 @@ fn enter_body(
     let (n_world, n2) = interface_indices(batch, i, scene, WORLD, body + 1, ledger);
     let d = batch.dir[i];
     let cos_i = (-d.dot(normal)).clamp(0.0, 1.0);
-    match fresnel_choice(batch, i, cos_i, n_world, n2, normal) {
+    // matched indices: no interface, no draw, the direction kept exactly
+    let t = if n_world == n2 {
+        Some(d)
+    } else {
+        fresnel_choice(batch, i, cos_i, n_world, n2, normal)
+    };
+    match t {
         None => {
             if scene.run.loss_split && batch.events[i] == 0 {
                 // the first thing the packet met turned it away: reflected before entering
@@ -236,8 +243,12 @@ mod tests {
     const COS: [f64; 6] = [1.0, 0.9, 0.8, 0.6, 0.4, 0.15];
 
     fn scene() -> Scene {
-        scene_from_toml(
-            r#"
+        scene_from_toml(&scene_text())
+    }
+
+    /// A slab of n = 1.5 in air, lit by a pencil beam.
+    fn scene_text() -> String {
+        r#"
 [grid]
 lo_nm = 500.0
 hi_nm = 510.0
@@ -253,8 +264,8 @@ shape = "slab"
 z_min_mm = 0.0
 z_max_mm = 1.0
 refractive_index = 1.5
-"#,
-        )
+"#
+        .to_string()
     }
 
     /// Photons on the top face at incidence `cos_i`: leaving the slab (`leaving`, travelling
@@ -515,6 +526,29 @@ refractive_index = 1.5
                 "the direction is kept exactly"
             );
             assert_eq!(exits.len(), N);
+        }
+    }
+
+    #[test]
+    fn matched_indices_into_and_out_of_the_world_have_no_interface() {
+        // a slab of n = 1 in air: no Fresnel draw either way, the direction kept exactly
+        let text = scene_text().replace("refractive_index = 1.5", "refractive_index = 1.0");
+        let scene = scene_from_toml(&text);
+        for leaving in [false, true] {
+            let mut b = at_top(0.6, leaving, 90 + leaving as u64);
+            let (d_in, streams) = (b.dir[0], b.rng.clone());
+            let mut exits = ExitBatch::default();
+            exits.reset(1, 0, N as u64, 256);
+            refract(&mut b, &scene, &mut exits);
+            let into = if leaving { WORLD } else { 1 };
+            assert!(b.region.iter().all(|&r| r == into));
+            assert!(
+                b.dir.iter().all(|&d| d == d_in),
+                "the direction is kept exactly"
+            );
+            let untouched = (b.rng.iter().zip(&streams))
+                .all(|(a, s)| a.clone().next_u64() == s.clone().next_u64());
+            assert!(untouched, "no random number drawn");
         }
     }
 }
