@@ -26,25 +26,13 @@ fn every_validation_case_passes_under_hero_and_agrees_with_both_estimators() {
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
         })
         .collect();
-    let checks = cases.iter().map(|c| c.checks.len()).sum();
     // every comparison counts, the dye plate's poly against hero included: its far-red
     // disagreement was hero's bins of negligible weight reading as exact (docs/
     // architecture.md, "Decision: the LSC estimator comparison")
-    let failed = cases
-        .iter()
-        .flat_map(|c| &c.checks)
-        .filter(|k| !k.pass)
-        .count();
-    let s = SuiteResult {
-        cases,
-        checks,
-        failed,
-        passed: failed == 0,
-        wall_s: 0.0,
-    };
+    let s = SuiteResult::of(cases, 0.0);
     let text = table::render(&s);
     println!("{text}");
-    assert!(failed == 0, "{text}");
+    assert!(s.failed == 0, "{text}");
     // the hero arm ran everywhere, and was compared with both others on the LED cases
     for c in &s.cases {
         assert!(

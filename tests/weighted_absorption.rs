@@ -30,21 +30,11 @@ fn every_validation_case_passes_with_weighted_monochromatic_collisions() {
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
         })
         .collect();
-    let checks = cases.iter().map(|c| c.checks.len()).sum();
-    let failed = (cases.iter().flat_map(|c| &c.checks))
-        .filter(|k| !k.pass)
-        .count();
-    let s = SuiteResult {
-        cases,
-        checks,
-        failed,
-        passed: failed == 0,
-        wall_s: 0.0,
-    };
+    let s = SuiteResult::of(cases, 0.0);
     let text = table::render(&s);
     println!("{text}");
-    assert!(checks >= 40, "only {checks} checks ran\n{text}");
-    assert!(failed == 0, "{text}");
+    assert!(s.checks >= 40, "only {} checks ran\n{text}", s.checks);
+    assert!(s.failed == 0, "{text}");
 }
 
 #[test]

@@ -275,19 +275,24 @@ pub fn run_suite(
         .iter()
         .map(|p| run_case(p, photons, threads, engine))
         .collect::<Result<Vec<_>, _>>()?;
-    let checks = cases.iter().map(|c| c.checks.len()).sum();
-    let failed = cases
-        .iter()
-        .flat_map(|c| &c.checks)
-        .filter(|c| !c.pass)
-        .count();
-    Ok(SuiteResult {
-        cases,
-        checks,
-        failed,
-        passed: failed == 0,
-        wall_s: start.elapsed().as_secs_f64(),
-    })
+    Ok(SuiteResult::of(cases, start.elapsed().as_secs_f64()))
+}
+
+impl SuiteResult {
+    /// The suite of `cases`, its checks counted, traced in `wall_s` seconds.
+    pub fn of(cases: Vec<CaseResult>, wall_s: f64) -> Self {
+        let checks = cases.iter().map(|c| c.checks.len()).sum();
+        let failed = (cases.iter().flat_map(|c| &c.checks))
+            .filter(|c| !c.pass)
+            .count();
+        SuiteResult {
+            cases,
+            checks,
+            failed,
+            passed: failed == 0,
+            wall_s,
+        }
+    }
 }
 
 /// Where the bundled cases are: `configs/validation` under the working directory, else
