@@ -8,6 +8,7 @@ mod common;
 use fluoray::config::Estimator;
 use fluoray::engine::{trace, Engine, TraceOptions};
 use fluoray::report::summary::relative_imbalance;
+use fluoray::tally::LedgerTerm;
 use fluoray::validate::{run_case_with, select_cases, table, SuiteResult};
 
 const WEIGHTED: &str = "run.absorption=\"weighted\"";
@@ -111,19 +112,32 @@ fn weighting_agrees_with_the_analog_game_at_a_lower_variance() {
         let imbalance = relative_imbalance(t);
         assert!(imbalance.abs() < 1e-12, "ledger imbalance {imbalance:e}");
     }
+    // the escaping power against the heat: what the absorb-or-survive draw decides
+    for term in [LedgerTerm::Escaped, LedgerTerm::Heat] {
+        let (a, w) = (ra.tally.ledger(term), rw.tally.ledger(term));
+        let (sa, sw) = (a.std_error, w.std_error);
+        let z = (w.value - a.value) / (sa * sa + sw * sw).sqrt();
+        println!(
+            "{term:?}: analog {:.5} +- {sa:.2e}, weighted {:.5} +- {sw:.2e}, z {z:+.2}",
+            a.value, w.value
+        );
+        assert!(z.abs() < 4.0, "{term:?}: z = {z}");
+        // measured: 0.69 of the analog variance at this seed; each variance is known to
+        // about 5 % (block moments over 781 blocks), so 0.85 lies some 2 standard errors
+        // above the measured ratio and below the 1 of an unweighted game
+        assert!(
+            sw * sw < 0.85 * sa * sa,
+            "{term:?}: weighted variance {:.3} of the analog one",
+            (sw / sa).powi(2)
+        );
+    }
+    // each hemisphere agrees too (jackknife errors over 64 block groups)
     for name in ["up", "down"] {
         let (a, sa) = common::figure_power(&analog, &ra, name);
         let (w, sw) = common::figure_power(&weighted, &rw, name);
         let z = (w - a) / (sa * sa + sw * sw).sqrt();
         println!("{name}: analog {a:.5} +- {sa:.2e}, weighted {w:.5} +- {sw:.2e}, z {z:+.2}");
         assert!(z.abs() < 4.0, "{name}: z = {z}");
-        // at albedo 1/2 the absorb-or-survive draw is much of the analog variance, which
-        // weighting removes (measured at this seed: 0.67 of it left, up and down alike)
-        assert!(
-            sw * sw < 0.85 * sa * sa,
-            "{name}: weighted variance {:.3} of the analog one",
-            (sw / sa).powi(2)
-        );
     }
 }
 
