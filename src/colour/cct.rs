@@ -5,17 +5,20 @@
 //! distance, positive above the locus (towards green) and negative below (towards purple).
 //! Ohno (2014, LEUKOS 10:47) computes it with a cascade of tables and a parabolic fit; here
 //! the same definition is solved directly: the nearest point of a 1 % table of the locus
-//! (1000-100000 K) brackets the minimum, and a root search on ln T over the two neighbouring
-//! intervals for the point where the distance stops falling, with the locus and its slope
-//! recomputed exactly from Planck's law and the 1 nm CIE 1931 functions at each step,
-//! converges to a relative 1e-13 in T, far below Ohno's 1 K target. Planckian stimuli
-//! therefore return their own temperature. (Golden-section search on the distance, the
-//! fallback where there is no sign change, needed about 50 evaluations of the locus; the
-//! root search about 7, which matters for a CCT per map pixel.)
+//! (1000-100000 K, `locus_table`) brackets the minimum, and a root search on ln T over the
+//! two neighbouring intervals finds the point where the distance stops falling, first on the
+//! table's Hermite interpolation (no evaluation of Planck's law), then by the secant method
+//! on the exact locus (Planck's law and the 1 nm CIE 1931 functions) from that estimate.
+//! It converges to a relative 1e-13 in T, far below Ohno's 1 K target, so Planckian stimuli
+//! return their own temperature. (Golden-section search on the distance, the fallback where
+//! there is no sign change, needed about 50 evaluations of the locus; the root search on the
+//! exact locus alone about 7; with the table's estimate first, 3. It matters for a CCT per
+//! map pixel.)
 
 use super::bracketed_root::illinois;
+use super::locus_table::{locus_table, LocusRow};
 use super::planck::{planckian_uv, planckian_uv_with_slope};
-use std::sync::OnceLock;
+use std::cell::Cell;
 
 /// Lowest temperature searched, K.
 pub const CCT_MIN_K: f64 = 1000.0;
@@ -31,22 +34,6 @@ pub struct CctDuv {
     pub cct_k: f64,
     /// Signed distance from the Planckian locus in CIE 1960 (u, v); positive above it.
     pub duv: f64,
-}
-
-/// The locus tabulated at 1 % steps in T: (T, [u, v], d[u, v]/d ln T).
-fn locus_table() -> &'static [(f64, [f64; 2], [f64; 2])] {
-    type Row = (f64, [f64; 2], [f64; 2]);
-    static TABLE: OnceLock<Vec<Row>> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        let mut t = CCT_MIN_K;
-        let mut rows = Vec::new();
-        while t < CCT_MAX_K * 1.01 {
-            let (uv, slope) = planckian_uv_with_slope(t.min(CCT_MAX_K));
-            rows.push((t.min(CCT_MAX_K), uv, slope));
-            t *= 1.01;
-        }
-        rows
-    })
 }
 
 /// How fast the distance from `uv` to the locus falls with ln T at the locus point `p`
@@ -69,30 +56,83 @@ pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
     }
     let table = locus_table();
     let nearest = (0..table.len())
-        .min_by(|&a, &b| dist2(uv, table[a].1).total_cmp(&dist2(uv, table[b].1)))
+        .min_by(|&a, &b| dist2(uv, table[a].uv).total_cmp(&dist2(uv, table[b].uv)))
         .expect("non-empty table");
     if nearest == 0 || nearest == table.len() - 1 {
         return None;
     }
-    let end = |(t, p, slope): (f64, [f64; 2], [f64; 2])| (t.ln(), falling(uv, p, slope));
-    let (lo, hi) = (end(table[nearest - 1]), end(table[nearest + 1]));
+    let end = |r: &LocusRow| (r.ln_t, falling(uv, r.uv, r.slope));
+    let (lo, hi) = (end(&table[nearest - 1]), end(&table[nearest + 1]));
+    // the last exact point evaluated, kept for Duv
+    let last = Cell::new((f64::NAN, [0.0; 2]));
     // the nearest point is where the distance stops falling
     let at = |ln_t: f64| {
         let (p, slope) = planckian_uv_with_slope(ln_t.exp());
+        last.set((ln_t, p));
         falling(uv, p, slope)
     };
-    let ln_t = illinois(at, lo, hi, 1e-13).unwrap_or_else(|| {
-        // no sign change (the distance not unimodal there): search the distance itself
-        let f = |ln_t: f64| dist2(uv, planckian_uv(ln_t.exp()));
-        super::golden::minimise(f, lo.0, hi.0, 1e-12)
-    });
+    let ln_t = refine(&at, uv, &table[nearest - 1..=nearest + 1], lo, hi)
+        .or_else(|| illinois(at, lo, hi, 1e-13))
+        .unwrap_or_else(|| {
+            // no sign change (the distance not unimodal there): search the distance itself
+            let f = |ln_t: f64| dist2(uv, planckian_uv(ln_t.exp()));
+            super::golden::minimise(f, lo.0, hi.0, 1e-12)
+        });
     let t = ln_t.exp();
-    let p = planckian_uv(t);
+    let p = match last.get() {
+        (x, p) if x == ln_t => p,
+        _ => planckian_uv(t),
+    };
     // Sign from the side of the locus: the locus runs from high u (warm) to low u (cold)
     // with v roughly level, so "above" is the side of larger v at the nearest point.
     let d = dist2(uv, p).sqrt();
     let duv = if uv[1] >= p[1] { d } else { -d };
     Some(CctDuv { cct_k: t, duv })
+}
+
+/// Where the distance from `uv` stops falling: first on the table's Hermite locus over the
+/// three `rows` around the nearest (between the bracket `lo`, `hi`, which the table gives
+/// exactly), then by the secant method on the exact locus `at` from that estimate and a
+/// point 1e-9 beside it in ln T. The estimate is off by about 1e-10 (the table's points by at
+/// most 2e-11 in (u, v)), so the secant converges in two or three exact evaluations instead
+/// of the seven of a search over the whole bracket (regula falsi from a bracket with one end
+/// that close to the root halves its distance per step instead). `None` where a step would
+/// leave the bracket or it does not converge: the caller searches the bracket then.
+fn refine(
+    at: &impl Fn(f64) -> f64,
+    uv: [f64; 2],
+    rows: &[LocusRow],
+    lo: (f64, f64),
+    hi: (f64, f64),
+) -> Option<f64> {
+    let on_table = |ln_t: f64| {
+        let a = if ln_t < rows[1].ln_t { 0 } else { 1 };
+        let (p, slope) = super::locus_table::between(&rows[a], &rows[a + 1], ln_t);
+        falling(uv, p, slope)
+    };
+    let (min, max) = (lo.0.min(hi.0), lo.0.max(hi.0));
+    let mut x0 = illinois(on_table, lo, hi, 1e-12)?;
+    let mut f0 = at(x0);
+    let mut x1 = x0 + 1e-9;
+    let mut f1 = at(x1);
+    for _ in 0..6 {
+        if f1 == f0 {
+            return None;
+        }
+        let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+        if !(x2 > min && x2 < max) {
+            return None;
+        }
+        if (x2 - x1).abs() < 1e-13 {
+            // within 1e-13 of the root: the point last evaluated, whose locus point the
+            // caller keeps for Duv
+            return Some(x1);
+        }
+        (x0, f0) = (x1, f1);
+        x1 = x2;
+        f1 = at(x2);
+    }
+    None
 }
 
 #[cfg(test)]
@@ -116,9 +156,9 @@ mod tests {
     fn planckian_spectra_give_their_own_temperature() {
         // The locus is computed by the same path as the stimulus, so the only error is the
         // search's: it stops once its step in ln T falls below 1e-13, superlinearly, so the
-        // error is below the last step (measured: at most 7.8e-14 over 1100-90000 K). The
+        // error is below the last step (measured: at most 2.2e-14 over 1100-90000 K). The
         // bound is ten times that step; Duv is then the locus's distance over it, du/dlnT ~
-        // 0.1 times 1e-12 (measured: at most 6.7e-15).
+        // 0.1 times 1e-12 (measured: at most 3.6e-16).
         for t in [
             1100.0, 2000.0, 3000.0, 4000.0, 6500.0, 10_000.0, 25_000.0, 90_000.0,
         ] {
@@ -214,5 +254,44 @@ mod tests {
         let r = cct_duv(blue.uv_1960().unwrap());
         assert!(r.is_none_or(|c| c.duv.abs() > DUV_LIMIT), "{r:?}");
         assert_eq!(cct_duv([f64::NAN, 0.3]), None);
+    }
+
+    #[test]
+    fn the_table_estimate_leaves_three_exact_evaluations() {
+        let table = locus_table();
+        let points = [
+            [0.20, 0.31],
+            [0.22, 0.33],
+            [0.25, 0.35],
+            [0.30, 0.36],
+            [0.19, 0.29],
+        ];
+        let (mut most, mut worst) = (0, 0.0f64);
+        for uv in points.into_iter().chain(
+            [2000.0, 4000.0, 6500.0, 20000.0].map(|t| planckian_spd(t).xyz().uv_1960().unwrap()),
+        ) {
+            let nearest = (0..table.len())
+                .min_by(|&a, &b| dist2(uv, table[a].uv).total_cmp(&dist2(uv, table[b].uv)))
+                .unwrap();
+            let end = |r: &LocusRow| (r.ln_t, falling(uv, r.uv, r.slope));
+            let (lo, hi) = (end(&table[nearest - 1]), end(&table[nearest + 1]));
+            let calls = Cell::new(0);
+            let at = |ln_t: f64| {
+                calls.set(calls.get() + 1);
+                let (p, slope) = planckian_uv_with_slope(ln_t.exp());
+                falling(uv, p, slope)
+            };
+            let fast = refine(&at, uv, &table[nearest - 1..=nearest + 1], lo, hi).unwrap();
+            most = most.max(calls.get());
+            let n = calls.get();
+            let full = illinois(at, lo, hi, 1e-15).unwrap();
+            println!("{uv:?}: {n} evaluations, {:.1e}", fast - full);
+            worst = worst.max((fast - full).abs());
+        }
+        println!(
+            "at most {most} exact evaluations; largest difference from the full search {worst:.1e}"
+        );
+        assert!(most <= 3, "{most} evaluations");
+        assert!(worst < 1e-12, "{worst:e}");
     }
 }

@@ -33,6 +33,7 @@ pub mod cmf;
 pub mod cri;
 pub mod daylight;
 pub mod golden;
+pub mod locus_table;
 pub mod metrics;
 pub mod planck;
 pub mod quality;
