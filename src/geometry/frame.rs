@@ -4,6 +4,8 @@
 
 use glam::DVec3;
 
+use super::azimuth::sin_cos_turns;
+
 /// Two unit vectors `(t, b)` completing the unit vector `n` to a right-handed orthonormal basis
 /// `(t, b, n)`, i.e. `t x b = n`.
 ///
@@ -22,22 +24,20 @@ pub fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
 }
 
 /// The unit direction at polar angle `theta` (given as `cos_theta`) from the unit `axis` and
-/// azimuth `phi` (radians) about it, measured in the frame of [`orthonormal_basis`]:
-/// `sin(theta) (cos(phi) t + sin(phi) b) + cos(theta) axis`.
+/// azimuth `phi = 2 pi azimuth_turns` about it (`azimuth_turns` in [0, 1)), measured in the
+/// frame of [`orthonormal_basis`]: `sin(theta) (cos(phi) t + sin(phi) b) + cos(theta) axis`.
+/// The azimuth's sine and cosine come from [`sin_cos_turns`].
+#[inline(always)]
+pub fn rotate_by_turns(axis: DVec3, cos_theta: f64, azimuth_turns: f64) -> DVec3 {
+    let (sin_phi, cos_phi) = sin_cos_turns(azimuth_turns);
+    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
+}
+
+/// [`rotate_by_turns`] with the azimuth given by its sine and cosine.
 ///
 /// `cos_theta` is clamped to [-1, 1] so that a sampler's rounding cannot produce NaN. The
 /// result is renormalised: directions are rotated again at every scattering event, and without
 /// it rounding errors would compound over long random walks.
-#[inline]
-pub fn rotate_to(axis: DVec3, cos_theta: f64, phi: f64) -> DVec3 {
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
-}
-
-/// [`rotate_to`] with the azimuth given by its sine and cosine, the same operations in the
-/// same order (so the same bits). A sampler that calls `sin_cos` before it computes the
-/// polar angle has little live across that call: every register is caller-saved, so a
-/// basis built first would be spilled around it.
 #[inline(always)]
 pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
@@ -82,13 +82,14 @@ mod tests {
     }
 
     #[test]
-    fn rotate_to_gives_unit_vectors_at_the_requested_angles() {
+    fn rotation_gives_unit_vectors_at_the_requested_angles() {
         let mut rng = BatchRng::from_seed(12);
         for _ in 0..10_000 {
             let axis = random_unit(&mut rng);
             let cos_theta = 1.0 - 2.0 * rng.uniform();
-            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-            let d = rotate_to(axis, cos_theta, phi);
+            let turns = rng.uniform();
+            let phi = 2.0 * std::f64::consts::PI * turns;
+            let d = rotate_by_turns(axis, cos_theta, turns);
             assert!((d.length() - 1.0).abs() < 1e-12);
             assert!(
                 (d.dot(axis) - cos_theta).abs() < 1e-12,
@@ -108,24 +109,7 @@ mod tests {
             }
         }
         // Out-of-range cosines from rounding are clamped, not NaN.
-        assert_eq!(rotate_to(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
-        assert!((rotate_to(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
-    }
-
-    #[test]
-    fn rotation_by_sin_cos_is_rotate_to_bit_for_bit() {
-        let mut rng = BatchRng::from_seed(13);
-        for _ in 0..10_000 {
-            let axis = random_unit(&mut rng);
-            let cos_theta = 1.0 - 2.0 * rng.uniform();
-            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-            let (sin_phi, cos_phi) = phi.sin_cos();
-            let a = rotate_to(axis, cos_theta, phi);
-            let b = rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi);
-            assert_eq!(
-                a.to_array().map(f64::to_bits),
-                b.to_array().map(f64::to_bits)
-            );
-        }
+        assert_eq!(rotate_by_turns(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
+        assert!((rotate_by_turns(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
     }
 }

@@ -7,7 +7,8 @@ use std::f64::consts::{FRAC_1_PI, PI};
 
 use glam::DVec3;
 
-use crate::geometry::frame::rotate_to;
+use crate::geometry::azimuth::sin_cos_turns;
+use crate::geometry::frame::rotate_by_turns;
 use crate::rng::BatchRng;
 
 /// A cosine-weighted direction in the hemisphere about the unit `normal` (Lambertian emitter or
@@ -19,8 +20,7 @@ use crate::rng::BatchRng;
 #[inline]
 pub fn sample_lambertian(normal: DVec3, rng: &mut BatchRng) -> DVec3 {
     let cos_theta = rng.uniform_open0().sqrt();
-    let phi = 2.0 * PI * rng.uniform();
-    rotate_to(normal, cos_theta, phi)
+    rotate_by_turns(normal, cos_theta, rng.uniform())
 }
 
 /// Density per steradian of [`sample_lambertian`] at polar cosine `cos_theta` from the normal:
@@ -40,9 +40,8 @@ pub fn lambertian_pdf_cos(cos_theta: f64) -> f64 {
 #[inline]
 pub fn sample_isotropic(rng: &mut BatchRng) -> DVec3 {
     let z = 1.0 - 2.0 * rng.uniform();
-    let phi = 2.0 * PI * rng.uniform();
+    let (sin_phi, cos_phi) = sin_cos_turns(rng.uniform());
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let (sin_phi, cos_phi) = phi.sin_cos();
     DVec3::new(r * cos_phi, r * sin_phi, z)
 }
 
@@ -57,8 +56,7 @@ pub fn sample_cone(axis: DVec3, cos_max: f64, rng: &mut BatchRng) -> DVec3 {
         return axis;
     }
     let cos_theta = 1.0 - rng.uniform() * (1.0 - cos_max);
-    let phi = 2.0 * PI * rng.uniform();
-    rotate_to(axis, cos_theta, phi)
+    rotate_by_turns(axis, cos_theta, rng.uniform())
 }
 
 /// Density per steradian of [`sample_cone`] at polar cosine `cos_theta` from its axis.
@@ -76,7 +74,7 @@ pub fn cone_pdf_cos(cos_theta: f64, cos_max: f64) -> f64 {
 #[inline]
 pub fn sample_disc(radius: f64, rng: &mut BatchRng) -> (f64, f64) {
     let r = radius * rng.uniform().sqrt();
-    let (sin_phi, cos_phi) = (2.0 * PI * rng.uniform()).sin_cos();
+    let (sin_phi, cos_phi) = sin_cos_turns(rng.uniform());
     (r * cos_phi, r * sin_phi)
 }
 
@@ -112,7 +110,7 @@ mod tests {
             .collect()
     }
 
-    /// Azimuth of `d` in [0, 2 pi) in the frame that `rotate_to` uses about `axis`.
+    /// Azimuth of `d` in [0, 2 pi) in the frame that `rotate_by_turns` uses about `axis`.
     fn azimuth(d: DVec3, axis: DVec3) -> f64 {
         let (t, b) = orthonormal_basis(axis);
         d.dot(b).atan2(d.dot(t)).rem_euclid(2.0 * PI)

@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use crate::geometry::frame::rotate_by_sin_cos;
+use crate::geometry::frame::rotate_by_turns;
 use crate::rng::BatchRng;
 
 /// Below this `|g|` the phase function is treated as exactly isotropic.
@@ -93,12 +93,10 @@ impl HenyeyGreenstein {
     /// function depends on the scattering angle only).
     #[inline]
     pub fn sample_direction(&self, incoming: DVec3, rng: &mut BatchRng) -> DVec3 {
-        // the draws in their order (polar, then azimuth); the azimuth's `sin_cos` first,
-        // while little is live (`rotate_by_sin_cos`)
+        // the draws in their order: polar, then azimuth
         let u_polar = rng.uniform();
-        let phi = 2.0 * PI * rng.uniform();
-        let (sin_phi, cos_phi) = phi.sin_cos();
-        rotate_by_sin_cos(incoming, self.sample_cos(u_polar), sin_phi, cos_phi)
+        let azimuth_turns = rng.uniform();
+        rotate_by_turns(incoming, self.sample_cos(u_polar), azimuth_turns)
     }
 }
 
@@ -145,8 +143,8 @@ mod tests {
 
     #[test]
     fn sampled_direction_is_the_polar_then_azimuth_rotation_bit_for_bit() {
-        // the azimuth's sin_cos is taken first now; the draws and the operations are the
-        // ones of rotate_to(incoming, sample_cos(u1), 2 pi u2)
+        // the draws and the operations are the ones of
+        // rotate_by_turns(incoming, sample_cos(u1), u2)
         let incoming = DVec3::new(0.3, -0.5, 0.8).normalize();
         for g in [-0.9, 1e-7, 0.75, 0.99] {
             let hg = HenyeyGreenstein::new(g).unwrap();
@@ -156,7 +154,7 @@ mod tests {
             for _ in 0..10_000 {
                 let got = hg.sample_direction(d, &mut rng);
                 let c = hg.sample_cos(want_rng.uniform());
-                let want = crate::geometry::frame::rotate_to(d, c, 2.0 * PI * want_rng.uniform());
+                let want = rotate_by_turns(d, c, want_rng.uniform());
                 assert_eq!(
                     got.to_array().map(f64::to_bits),
                     want.to_array().map(f64::to_bits)

@@ -10,12 +10,11 @@
 //! is returned so the caller can fold it into the packet weight and book it in the ledger.
 
 use super::phase_hg::HenyeyGreenstein;
-use crate::geometry::frame::rotate_to;
+use crate::geometry::frame::rotate_by_turns;
 use crate::mie::PhaseTableSet;
 use crate::rng::BatchRng;
 use crate::spectrum::kernels::{find_cumulative, scale, scale_sum, sum_dot};
 use glam::DVec3;
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 #[derive(Clone, Debug)]
@@ -67,7 +66,7 @@ impl PhaseModel {
                 for (p, &b) in pdf.iter_mut().zip(bins) {
                     *p = h[b as usize].pdf(c);
                 }
-                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
+                rotate_by_turns(incoming, c, rng.uniform())
             }
             Self::Table(t) => {
                 // the sampled cell gives every lane's density without a search
@@ -75,7 +74,7 @@ impl PhaseModel {
                 for (p, &b) in pdf.iter_mut().zip(bins) {
                     *p = t.pdf_located(b as usize, cell);
                 }
-                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
+                rotate_by_turns(incoming, c, rng.uniform())
             }
         }
     }
@@ -88,7 +87,7 @@ impl PhaseModel {
             Self::HgPerBin(h) => h[k].sample_direction(incoming, rng),
             Self::Table(t) => {
                 let c = t.sample_cos(k, rng.uniform());
-                rotate_to(incoming, c, 2.0 * PI * rng.uniform())
+                rotate_by_turns(incoming, c, rng.uniform())
             }
         }
     }
@@ -123,7 +122,7 @@ impl PhaseModel {
             Self::HgPerBin(h) => {
                 let k = pick_bin(row, rng.uniform());
                 let c = h[k].sample_cos(rng.uniform());
-                let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
+                let dir = rotate_by_turns(incoming, c, rng.uniform());
                 for (p, hg) in scratch.iter_mut().zip(h.iter()) {
                     *p = hg.pdf(c);
                 }
@@ -132,7 +131,7 @@ impl PhaseModel {
             Self::Table(t) => {
                 let k = pick_bin(row, rng.uniform());
                 let (c, cell) = t.sample_located(k, rng.uniform());
-                let dir = rotate_to(incoming, c, 2.0 * PI * rng.uniform());
+                let dir = rotate_by_turns(incoming, c, rng.uniform());
                 t.pdf_all_located(cell, scratch);
                 (dir, reweight(row, scratch))
             }
@@ -165,6 +164,7 @@ fn reweight(row: &mut [f64], pdf: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     /// Two bins with very different lobes (tabulated HG 0.9 and isotropic).
     fn two_bins() -> PhaseModel {
