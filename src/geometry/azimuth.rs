@@ -53,19 +53,19 @@ pub fn sin_cos_turns(u: f64) -> (f64, f64) {
     let quadrant = shifted.to_bits();
     let r = v - (shifted - ROUND_TO_INT);
     let (s, c) = sin_cos_quarter(r * FRAC_PI_2);
-    // sin(q pi/2 + x): odd quadrants swap sine and cosine; q = 2, 3 negate the sine and
-    // q = 1, 2 the cosine. Masks, not branches: the quadrant is a coin toss.
-    let swap = 0u64.wrapping_sub(quadrant & 1);
-    let (s_bits, c_bits) = (s.to_bits(), c.to_bits());
-    let sin_bits = (s_bits & !swap) | (c_bits & swap);
-    let cos_bits = (c_bits & !swap) | (s_bits & swap);
-    let sin_sign = (quadrant & 2) << 62;
-    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (
-        f64::from_bits(sin_bits ^ sin_sign),
-        f64::from_bits(cos_bits ^ cos_sign),
-    )
+    // sin(q pi/2 + x) and cos(q pi/2 + x) as s a + c b with a, b in {-1, 0, 1}: exact
+    // (a product by 0 or 1 and the sum with a zero), no branch on the coin-toss quadrant
+    let [sa, sb, ca, cb] = QUADRANT[(quadrant & 3) as usize];
+    (s * sa + c * sb, s * ca + c * cb)
 }
+
+/// For quadrant q: `[a, b]` of sin(q pi/2 + x) = a sin x + b cos x, then those of the cosine.
+const QUADRANT: [[f64; 4]; 4] = [
+    [1.0, 0.0, 0.0, 1.0],
+    [0.0, 1.0, -1.0, 0.0],
+    [-1.0, 0.0, 0.0, -1.0],
+    [0.0, -1.0, 1.0, 0.0],
+];
 
 /// `(sin x, cos x)` for |x| <= pi/4 (fdlibm's kernel forms with a zero tail).
 #[inline(always)]
