@@ -41,9 +41,17 @@ pub fn rotate_by_turns(axis: DVec3, cos_theta: f64, azimuth_turns: f64) -> DVec3
 #[inline(always)]
 pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    // |cos_theta| <= 1 rounds cos_theta^2 to at most 1, so no max(0) is needed
+    let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
     let (t, b) = orthonormal_basis(axis);
-    (t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta).normalize()
+    let d = t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta;
+    // |d|^2 = 1 + e with e a few ulps for a unit axis: one Newton step for 1/|d|,
+    // 1 - e/2, leaves an error of order e^2 plus rounding, no square root or division
+    debug_assert!(
+        (axis.length_squared() - 1.0).abs() < 1e-9,
+        "axis {axis} not unit"
+    );
+    d * (1.5 - 0.5 * d.length_squared())
 }
 
 #[cfg(test)]
@@ -111,5 +119,23 @@ mod tests {
         // Out-of-range cosines from rounding are clamped, not NaN.
         assert_eq!(rotate_by_turns(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
         assert!((rotate_by_turns(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
+    }
+
+    #[test]
+    fn a_long_random_walk_stays_on_the_unit_sphere() {
+        // the renormalisation by one Newton step must not let rounding errors compound
+        let mut rng = BatchRng::from_seed(14);
+        let mut d = DVec3::new(0.3, -0.5, 0.8).normalize();
+        let mut worst = 0.0f64;
+        for _ in 0..1_000_000 {
+            let cos_theta = 1.0 - 2.0 * rng.uniform();
+            d = rotate_by_turns(d, cos_theta, rng.uniform());
+            worst = worst.max((d.length_squared() - 1.0).abs());
+        }
+        println!(
+            "max | |d|^2 - 1 | over the walk: {:.2} ulp of 1",
+            worst / f64::EPSILON
+        );
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
     }
 }
