@@ -4,6 +4,8 @@
 
 use glam::DVec3;
 
+use super::azimuth::sin_cos_turns;
+
 /// Two unit vectors `(t, b)` completing the unit vector `n` to a right-handed orthonormal basis
 /// `(t, b, n)`, i.e. `t x b = n`.
 ///
@@ -22,28 +24,34 @@ pub fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
 }
 
 /// The unit direction at polar angle `theta` (given as `cos_theta`) from the unit `axis` and
-/// azimuth `phi` (radians) about it, measured in the frame of [`orthonormal_basis`]:
-/// `sin(theta) (cos(phi) t + sin(phi) b) + cos(theta) axis`.
+/// azimuth `phi = 2 pi azimuth_turns` about it (`azimuth_turns` in [0, 1)), measured in the
+/// frame of [`orthonormal_basis`]: `sin(theta) (cos(phi) t + sin(phi) b) + cos(theta) axis`.
+/// The azimuth's sine and cosine come from [`sin_cos_turns`].
+#[inline(always)]
+pub fn rotate_by_turns(axis: DVec3, cos_theta: f64, azimuth_turns: f64) -> DVec3 {
+    let (sin_phi, cos_phi) = sin_cos_turns(azimuth_turns);
+    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
+}
+
+/// [`rotate_by_turns`] with the azimuth given by its sine and cosine.
 ///
 /// `cos_theta` is clamped to [-1, 1] so that a sampler's rounding cannot produce NaN. The
 /// result is renormalised: directions are rotated again at every scattering event, and without
 /// it rounding errors would compound over long random walks.
-#[inline]
-pub fn rotate_to(axis: DVec3, cos_theta: f64, phi: f64) -> DVec3 {
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi)
-}
-
-/// [`rotate_to`] with the azimuth given by its sine and cosine, the same operations in the
-/// same order (so the same bits). A sampler that calls `sin_cos` before it computes the
-/// polar angle has little live across that call: every register is caller-saved, so a
-/// basis built first would be spilled around it.
 #[inline(always)]
 pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    // |cos_theta| <= 1 rounds cos_theta^2 to at most 1, so no max(0) is needed
+    let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
     let (t, b) = orthonormal_basis(axis);
-    (t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta).normalize()
+    let d = t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + axis * cos_theta;
+    // |d|^2 = 1 + e with e a few ulps for a unit axis: one Newton step for 1/|d|,
+    // 1 - e/2, leaves an error of order e^2 plus rounding, no square root or division
+    debug_assert!(
+        (axis.length_squared() - 1.0).abs() < 1e-9,
+        "axis {axis} not unit"
+    );
+    d * (1.5 - 0.5 * d.length_squared())
 }
 
 #[cfg(test)]
@@ -82,13 +90,14 @@ mod tests {
     }
 
     #[test]
-    fn rotate_to_gives_unit_vectors_at_the_requested_angles() {
+    fn rotation_gives_unit_vectors_at_the_requested_angles() {
         let mut rng = BatchRng::from_seed(12);
         for _ in 0..10_000 {
             let axis = random_unit(&mut rng);
             let cos_theta = 1.0 - 2.0 * rng.uniform();
-            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-            let d = rotate_to(axis, cos_theta, phi);
+            let turns = rng.uniform();
+            let phi = 2.0 * std::f64::consts::PI * turns;
+            let d = rotate_by_turns(axis, cos_theta, turns);
             assert!((d.length() - 1.0).abs() < 1e-12);
             assert!(
                 (d.dot(axis) - cos_theta).abs() < 1e-12,
@@ -108,24 +117,25 @@ mod tests {
             }
         }
         // Out-of-range cosines from rounding are clamped, not NaN.
-        assert_eq!(rotate_to(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
-        assert!((rotate_to(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
+        assert_eq!(rotate_by_turns(DVec3::Z, 1.0 + 1e-15, 0.3), DVec3::Z);
+        assert!((rotate_by_turns(DVec3::X, -1.0 - 1e-15, 0.3) + DVec3::X).length() < 1e-15);
     }
 
     #[test]
-    fn rotation_by_sin_cos_is_rotate_to_bit_for_bit() {
-        let mut rng = BatchRng::from_seed(13);
-        for _ in 0..10_000 {
-            let axis = random_unit(&mut rng);
+    fn a_long_random_walk_stays_on_the_unit_sphere() {
+        // the renormalisation by one Newton step must not let rounding errors compound
+        let mut rng = BatchRng::from_seed(14);
+        let mut d = DVec3::new(0.3, -0.5, 0.8).normalize();
+        let mut worst = 0.0f64;
+        for _ in 0..1_000_000 {
             let cos_theta = 1.0 - 2.0 * rng.uniform();
-            let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-            let (sin_phi, cos_phi) = phi.sin_cos();
-            let a = rotate_to(axis, cos_theta, phi);
-            let b = rotate_by_sin_cos(axis, cos_theta, sin_phi, cos_phi);
-            assert_eq!(
-                a.to_array().map(f64::to_bits),
-                b.to_array().map(f64::to_bits)
-            );
+            d = rotate_by_turns(d, cos_theta, rng.uniform());
+            worst = worst.max((d.length_squared() - 1.0).abs());
         }
+        println!(
+            "max | |d|^2 - 1 | over the walk: {:.2} ulp of 1",
+            worst / f64::EPSILON
+        );
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
     }
 }
