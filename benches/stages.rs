@@ -8,7 +8,7 @@ use fluoray::scene::Scene;
 use fluoray::systems::{
     detect::detect, emit::emit, interact::interact, refract::refract, transport::transport,
 };
-use fluoray::tally::{BatchTally, RunTally};
+use fluoray::tally::{BatchSums, BatchTally};
 use std::path::Path;
 
 const BATCH: usize = 1024;
@@ -107,15 +107,8 @@ fn stages(c: &mut Criterion) {
     };
     g.bench_function("detection", |bch| {
         let mut t = BatchTally::new(nb, scene.layout.blocks, scene.figures.len());
-        let new_run = || {
-            let f = scene.figures.len();
-            RunTally::new(nb, scene.layout.blocks, f, scene.fixed_scale())
-        };
-        bch.iter_batched(
-            new_run,
-            |mut run| detect(&exits, &scene, &mut t, &mut run),
-            BatchSize::LargeInput,
-        )
+        let mut sums = BatchSums::new(scene.fixed_scale());
+        bch.iter(|| detect(&exits, &scene, &mut t, &mut sums))
     });
     g.finish();
 }

@@ -36,7 +36,12 @@ pub struct StageCounters {
     pub transport: StageTime,
     pub particle_interaction: StageTime,
     pub interface_refraction: StageTime,
+    /// Binning a batch's exits and converting its blocks to fixed point, on the thread that
+    /// traced it (items: exit records).
     pub detection: StageTime,
+    /// Adding each batch's fixed-point sums to the run tally in batch order, on the
+    /// collecting thread (items: nonzero cells added).
+    pub ordered_add: StageTime,
     /// The scalar engine's whole per-photon loop (emission to death, binning included).
     pub scalar_trace: StageTime,
     /// Streaming workers' lane bookkeeping: placing fresh photons, counting deaths, moving
@@ -54,6 +59,7 @@ impl AddAssign for StageCounters {
         self.particle_interaction += o.particle_interaction;
         self.interface_refraction += o.interface_refraction;
         self.detection += o.detection;
+        self.ordered_add += o.ordered_add;
         self.scalar_trace += o.scalar_trace;
         self.lanes += o.lanes;
         self.worker_wait += o.worker_wait;

@@ -1,15 +1,17 @@
 //! The streaming driver: `threads` transport workers, each keeping its lanes full (`lanes`):
 //! a worker claims the next batch of the run whenever its lanes have room, emits its photons
-//! into dead lanes, and hands the batch's exits on when its last photon dies. The calling
-//! thread is worker 0 and also the detector: between its own steps it takes the other
-//! workers' finished batches (non-blocking) and adds every batch to the run tally in batch
-//! order. Nothing spins: a worker waits only when the hand-over channel is full, the
-//! detector only when it has nothing of its own left to trace, and both wait parked.
+//! into dead lanes, and when a batch's last photon dies bins its exits itself (`detect`:
+//! detector cells, block sums, fixed-point conversion) and hands the batch's sums on. The
+//! calling thread is worker 0 and also the collector: between its own steps it takes the
+//! other workers' sums (non-blocking) and adds every batch to the run tally in batch order,
+//! integer additions only. Nothing spins: a worker waits only when the hand-over channel is
+//! full, the collector only when it has nothing of its own left to trace, and both wait
+//! parked.
 //!
-//! Photon i always uses stream f(seed, i) and batches are added to the run tally in batch
-//! order, block by block, so results are identical for any thread count, batch size (a
-//! multiple of 256) or engine. Memory is bounded by the batches in flight, not by the
-//! photon count.
+//! Photon i always uses stream f(seed, i), a batch's blocks are binned photon by photon
+//! wherever it was traced, and fixed-point addition is associative, so results are identical
+//! for any thread count, batch size (a multiple of 256) or engine. Memory is bounded by the
+//! batches in flight, not by the photon count.
 
 use super::counters::StageCounters;
 use super::in_order::InOrder;
@@ -17,7 +19,7 @@ use super::lanes::{Lanes, FLIGHTS};
 use crate::photon::ExitBatch;
 use crate::scene::Scene;
 use crate::systems::detect::detect;
-use crate::tally::{BatchTally, RunTally};
+use crate::tally::{BatchSums, BatchTally, RunTally};
 use crossbeam_channel::{bounded, unbounded, Receiver, Sender};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
@@ -48,50 +50,84 @@ pub fn run_pipeline(
     run_pipeline_from(scene, threads, batches, None, stop, &mut |t, _| on_batch(t))
 }
 
-/// Where a worker's finished batches go.
+/// Where a worker's finished batches go: binned here (`detect`, on the worker that traced
+/// them), then their sums onward.
 trait Sink {
-    fn finished(&mut self, exits: ExitBatch);
+    fn finished(&mut self, exits: &ExitBatch);
     /// Called between wavefront steps.
     fn between_steps(&mut self) {}
 }
 
-/// A spawned worker's sink: the hand-over channel to the detector, and the time spent
-/// waiting on it.
-struct Handover<'a> {
-    to_detector: &'a Sender<ExitBatch>,
+/// A worker's detection: its own block scratch, and recycled sums.
+struct Binner<'s> {
+    scene: &'s Scene,
+    block: BatchTally,
+    free: Receiver<BatchSums>,
+}
+
+impl<'s> Binner<'s> {
+    fn new(scene: &'s Scene, free: Receiver<BatchSums>) -> Self {
+        let (bins, blocks, figures) = (scene.grid.bins, scene.layout.blocks, scene.figures.len());
+        Self {
+            scene,
+            block: BatchTally::new(bins, blocks, figures),
+            free,
+        }
+    }
+
+    /// The fixed-point sums of `exits`.
+    fn bin(&mut self, exits: &ExitBatch, counters: &mut StageCounters) -> BatchSums {
+        let t = Instant::now();
+        let scale = self.scene.fixed_scale();
+        let mut sums = self
+            .free
+            .try_recv()
+            .unwrap_or_else(|_| BatchSums::new(scale));
+        detect(exits, self.scene, &mut self.block, &mut sums);
+        counters.detection.record(t, exits.len());
+        sums
+    }
+}
+
+/// A spawned worker's sink: its binning, the hand-over channel to the collector, and the
+/// time spent waiting on it.
+struct Handover<'a, 's> {
+    binner: Binner<'s>,
+    to_collector: &'a Sender<BatchSums>,
     counters: StageCounters,
 }
 
-impl Sink for Handover<'_> {
-    fn finished(&mut self, exits: ExitBatch) {
+impl Sink for Handover<'_, '_> {
+    fn finished(&mut self, exits: &ExitBatch) {
+        let sums = self.binner.bin(exits, &mut self.counters);
         let t = Instant::now();
-        // the detector has gone only when the run is over
-        let _ = self.to_detector.send(exits);
+        // the collector has gone only when the run is over
+        let _ = self.to_collector.send(sums);
         self.counters.worker_wait.record(t, 0);
     }
 }
 
-/// The detector: batches in order into the run tally; used buffers back to the workers.
-struct Detector<'a, 's> {
-    scene: &'s Scene,
-    pending: InOrder<ExitBatch>,
-    block: BatchTally,
+/// Worker 0's sink, the collector: its own batches binned as any worker's, and every
+/// worker's sums added to the run tally in batch order; used sums back to the workers.
+struct Collector<'a, 's> {
+    binner: Binner<'s>,
+    pending: InOrder<BatchSums>,
     tally: RunTally,
     counters: StageCounters,
-    from_workers: Receiver<ExitBatch>,
-    free: Sender<ExitBatch>,
+    from_workers: Receiver<BatchSums>,
+    free: Sender<BatchSums>,
     on_batch: &'a mut dyn FnMut(u64, &RunTally),
 }
 
-impl Detector<'_, '_> {
-    fn accept(&mut self, exits: ExitBatch) {
-        self.pending.push(exits.batch_id, exits);
-        while let Some(e) = self.pending.pop_ready() {
+impl Collector<'_, '_> {
+    fn accept(&mut self, sums: BatchSums) {
+        self.pending.push(sums.batch_id, sums);
+        while let Some(s) = self.pending.pop_ready() {
             let t = Instant::now();
-            detect(&e, self.scene, &mut self.block, &mut self.tally);
-            self.counters.detection.record(t, e.len());
-            (self.on_batch)(e.photons, &self.tally);
-            let _ = self.free.send(e);
+            self.tally.add_batch(&s);
+            self.counters.ordered_add.record(t, s.len());
+            (self.on_batch)(s.photons, &self.tally);
+            let _ = self.free.send(s);
         }
     }
 
@@ -100,23 +136,24 @@ impl Detector<'_, '_> {
     fn drain(&mut self, end: u64) {
         while self.pending.next() < end {
             let t = Instant::now();
-            let Ok(e) = self.from_workers.recv() else {
+            let Ok(s) = self.from_workers.recv() else {
                 break;
             };
             self.counters.collector_wait.record(t, 0);
-            self.accept(e);
+            self.accept(s);
         }
     }
 }
 
-impl Sink for Detector<'_, '_> {
-    fn finished(&mut self, exits: ExitBatch) {
-        self.accept(exits);
+impl Sink for Collector<'_, '_> {
+    fn finished(&mut self, exits: &ExitBatch) {
+        let sums = self.binner.bin(exits, &mut self.counters);
+        self.accept(sums);
     }
 
     fn between_steps(&mut self) {
-        while let Ok(e) = self.from_workers.try_recv() {
-            self.accept(e);
+        while let Ok(s) = self.from_workers.try_recv() {
+            self.accept(s);
         }
     }
 }
@@ -139,24 +176,24 @@ impl Claims<'_> {
 }
 
 /// One worker: refill, step, retire, until the run has no batch left and its lanes are
-/// empty, or `stop` is set (the batches in flight are then dropped, never tallied).
-fn work(
-    scene: &Scene,
-    claims: &Claims<'_>,
-    free: &Receiver<ExitBatch>,
-    sink: &mut dyn Sink,
-) -> StageCounters {
+/// empty, or `stop` is set (the batches in flight are then dropped, never tallied). A
+/// retired batch, once binned, is the worker's next spare.
+fn work(scene: &Scene, claims: &Claims<'_>, sink: &mut dyn Sink) -> StageCounters {
     let mut c = StageCounters::default();
     let mut lanes = Lanes::new(scene);
-    let mut claim = || claims.claim();
-    let mut spare = || free.try_recv().unwrap_or_default();
+    let mut spares: Vec<ExitBatch> = Vec::new();
     loop {
+        let mut claim = || claims.claim();
+        let mut spare = || spares.pop().unwrap_or_default();
         lanes.refill(&mut claim, &mut spare, &mut c);
         if lanes.live() == 0 || claims.stop.load(Ordering::Relaxed) {
             break;
         }
         lanes.step(&mut c);
-        lanes.retire(&mut c, &mut |e| sink.finished(e));
+        lanes.retire(&mut c, &mut |e| {
+            sink.finished(&e);
+            spares.push(e);
+        });
         sink.between_steps();
     }
     c
@@ -174,27 +211,21 @@ pub fn run_pipeline_from(
 ) -> RunResult {
     let start = Instant::now();
     let threads = threads.max(1);
-    let bins = scene.grid.bins;
     let claims = Claims {
         next: AtomicU64::new(batches.start),
         end: batches.end,
         stop,
     };
     // room for a few batches per worker: a full channel parks the sender, never spins long
-    let (done_tx, done_rx) = bounded::<ExitBatch>(FLIGHTS * threads);
-    let (free_tx, free_rx) = unbounded::<ExitBatch>();
+    let (done_tx, done_rx) = bounded::<BatchSums>(FLIGHTS * threads);
+    let (free_tx, free_rx) = unbounded::<BatchSums>();
     let tally = resume.unwrap_or_else(|| {
-        RunTally::new(
-            bins,
-            scene.layout.blocks,
-            scene.figures.len(),
-            scene.fixed_scale(),
-        )
+        let (bins, blocks, figures) = (scene.grid.bins, scene.layout.blocks, scene.figures.len());
+        RunTally::new(bins, blocks, figures, scene.fixed_scale())
     });
-    let mut detector = Detector {
-        scene,
+    let mut collector = Collector {
+        binner: Binner::new(scene, free_rx.clone()),
         pending: InOrder::new(batches.start),
-        block: BatchTally::new(bins, scene.layout.blocks, scene.figures.len()),
         tally,
         counters: StageCounters::default(),
         from_workers: done_rx,
@@ -207,28 +238,29 @@ pub fn run_pipeline_from(
                 let (done_tx, free_rx, claims) = (done_tx.clone(), free_rx.clone(), &claims);
                 s.spawn(move || {
                     let mut sink = Handover {
-                        to_detector: &done_tx,
+                        binner: Binner::new(scene, free_rx),
+                        to_collector: &done_tx,
                         counters: StageCounters::default(),
                     };
-                    let mut c = work(scene, claims, &free_rx, &mut sink);
+                    let mut c = work(scene, claims, &mut sink);
                     c += sink.counters;
                     c
                 })
             })
             .collect();
         drop(done_tx);
-        let own = work(scene, &claims, &free_rx, &mut detector);
-        detector.counters += own;
-        detector.drain(batches.end);
+        let own = work(scene, &claims, &mut collector);
+        collector.counters += own;
+        collector.drain(batches.end);
         for w in workers {
-            detector.counters += w.join().expect("transport worker");
+            collector.counters += w.join().expect("transport worker");
         }
     });
     RunResult {
-        interrupted: detector.pending.next() < batches.end,
-        tally: detector.tally,
+        interrupted: collector.pending.next() < batches.end,
+        tally: collector.tally,
         wall_s: start.elapsed().as_secs_f64(),
-        counters: detector.counters,
+        counters: collector.counters,
         threads,
         engine: "pipeline",
     }

@@ -1,5 +1,6 @@
-//! The reorder buffer of the collecting thread: batches finish in any order, tallies are
-//! added in batch order (what makes results independent of the thread count).
+//! The reorder buffer of the collecting thread: batches finish in any order, their sums are
+//! added in batch order, so that the tally after each batch is a prefix of whole batches
+//! (what a checkpoint holds and `on_batch` reports).
 
 use std::collections::BTreeMap;
 

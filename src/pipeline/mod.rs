@@ -1,5 +1,6 @@
 //! The driver: streaming transport workers that keep their lanes full (emission at refill)
-//! and detection in batch order on the calling thread; stage counters. No physics here.
+//! and bin their own batches; the batches' fixed-point sums added in batch order on the
+//! calling thread; stage counters. No physics here.
 //!
 //! Callers trace through `engine::trace`, which picks the driver here; the drivers' own
 //! entry points are crate-internal re-exports.

@@ -1,8 +1,10 @@
 //! The scalar reference engine: one photon at a time through the same physics functions
 //! (hop, collide, cross) until it dies, one such loop per thread, no stage channels. Each
-//! photon draws from its own stream, f(seed, photon index), and the collector bins each
-//! batch's exits photon by photon, as for the pipeline, so both engines give the same tally
-//! bit for bit. It is the baseline the pipeline is judged against.
+//! photon draws from its own stream, f(seed, photon index), and the thread that traced a
+//! batch bins its exits photon by photon (`detect`), as the pipeline's workers do, so both
+//! engines give the same tally bit for bit. The calling thread collects: it adds each
+//! batch's fixed-point sums to the run in batch order (integer additions only) and reports
+//! it (`on_batch`). It is the baseline the pipeline is judged against.
 
 use super::counters::StageCounters;
 use super::driver::RunResult;
@@ -13,8 +15,8 @@ use crate::scene::Scene;
 use crate::systems::detect::detect;
 use crate::systems::{emit::emit_photon, interact::collide_into, refract::cross, transport::hop};
 use crate::tally::moments::block_photons;
-use crate::tally::{BatchTally, RunTally};
-use crossbeam_channel::{bounded, unbounded};
+use crate::tally::{BatchSums, BatchTally, RunTally};
+use crossbeam_channel::{bounded, unbounded, Receiver, Sender};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -74,8 +76,50 @@ pub fn run_scalar(
     run_scalar_from(scene, threads, batches, None, stop, &mut |t, _| on_batch(t))
 }
 
+/// One tracing thread: claim a batch, trace it, bin it (`detect`, here, not on the
+/// collector), hand its fixed-point sums over. Each batch waits for a free `BatchSums`
+/// first: the pool bounds the batches in flight.
+fn scalar_worker(
+    scene: &Scene,
+    next: &AtomicU64,
+    end: u64,
+    free: &Receiver<BatchSums>,
+    done: &Sender<(BatchSums, bool)>,
+    stop: &AtomicBool,
+) -> StageCounters {
+    let bins = scene.grid.bins;
+    let mut c = StageCounters::default();
+    let mut photon = PhotonBatch::new(bins);
+    let mut exits = ExitBatch::default();
+    let mut block = BatchTally::new(bins, scene.layout.blocks, scene.figures.len());
+    let mut scratch = Vec::new();
+    loop {
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+        let Ok(mut sums) = free.recv() else { break };
+        let b = next.fetch_add(1, Ordering::Relaxed);
+        if b >= end {
+            break;
+        }
+        let t0 = Instant::now();
+        let complete = trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch, stop);
+        c.scalar_trace.record(t0, exits.photons as usize);
+        if complete {
+            let t = Instant::now();
+            detect(&exits, scene, &mut block, &mut sums);
+            c.detection.record(t, exits.len());
+        }
+        if done.send((sums, complete)).is_err() {
+            break;
+        }
+    }
+    c
+}
+
 /// As `run_scalar`, continuing `resume` (a checkpoint holding the batches before
-/// `batches.start`); `on_batch(photons, tally)` sees the tally after each batch.
+/// `batches.start`); `on_batch(photons, tally)` sees the tally after each batch. The
+/// calling thread only adds each batch's sums to the run in batch order.
 pub fn run_scalar_from(
     scene: &Scene,
     threads: usize,
@@ -86,70 +130,51 @@ pub fn run_scalar_from(
 ) -> RunResult {
     let start = Instant::now();
     let threads = threads.max(1);
-    let bins = scene.grid.bins;
-    let (blocks, figures) = (scene.layout.blocks, scene.figures.len());
     let next = AtomicU64::new(batches.start);
     let pool = 2 * threads + 2;
-    let (free_tx, free_rx) = unbounded::<ExitBatch>();
+    let (free_tx, free_rx) = unbounded::<BatchSums>();
     for _ in 0..pool {
-        free_tx.send(ExitBatch::default()).expect("free list open");
+        let sums = BatchSums::new(scene.fixed_scale());
+        free_tx.send(sums).expect("free list open");
     }
-    // each batch with whether it was traced to the end
-    let (done_tx, done_rx) = bounded::<(ExitBatch, bool)>(pool);
-    let mut tally =
-        resume.unwrap_or_else(|| RunTally::new(bins, blocks, figures, scene.fixed_scale()));
+    // each batch's sums with whether it was traced to the end
+    let (done_tx, done_rx) = bounded::<(BatchSums, bool)>(pool);
+    let mut tally = resume.unwrap_or_else(|| {
+        let (bins, blocks, figures) = (scene.grid.bins, scene.layout.blocks, scene.figures.len());
+        RunTally::new(bins, blocks, figures, scene.fixed_scale())
+    });
     let mut counters = StageCounters::default();
     let mut interrupted = false;
     std::thread::scope(|s| {
-        let mut handles = Vec::new();
-        for _ in 0..threads {
-            let (free_rx, done_tx, next) = (free_rx.clone(), done_tx.clone(), &next);
-            let end = batches.end;
-            handles.push(s.spawn(move || {
-                let mut c = StageCounters::default();
-                let mut photon = PhotonBatch::new(bins);
-                let mut scratch = Vec::new();
-                loop {
-                    if stop.load(Ordering::Relaxed) {
-                        break;
-                    }
-                    let Ok(mut exits) = free_rx.recv() else { break };
-                    let b = next.fetch_add(1, Ordering::Relaxed);
-                    if b >= end {
-                        break;
-                    }
-                    let t0 = Instant::now();
-                    let complete =
-                        trace_batch_scalar(scene, b, &mut photon, &mut exits, &mut scratch, stop);
-                    c.scalar_trace.record(t0, exits.photons as usize);
-                    if done_tx.send((exits, complete)).is_err() {
-                        break;
-                    }
-                }
-                c
-            }));
-        }
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                let (free_rx, done_tx, next) = (free_rx.clone(), done_tx.clone(), &next);
+                let end = batches.end;
+                s.spawn(move || scalar_worker(scene, next, end, &free_rx, &done_tx, stop))
+            })
+            .collect();
         drop(done_tx);
-        let mut pending: InOrder<ExitBatch> = InOrder::new(batches.start);
-        let mut block = BatchTally::new(bins, blocks, figures);
+        let mut pending: InOrder<BatchSums> = InOrder::new(batches.start);
         while pending.next() < batches.end {
-            let Ok((exits, complete)) = done_rx.recv() else {
+            let t = Instant::now();
+            let Ok((sums, complete)) = done_rx.recv() else {
                 interrupted = true;
                 break;
             };
+            counters.collector_wait.record(t, 0);
             if !complete {
                 // stopped part-way: never tallied (see `run_pipeline`)
                 interrupted = true;
-                let _ = free_tx.send(exits);
+                let _ = free_tx.send(sums);
                 continue;
             }
-            pending.push(exits.batch_id, exits);
-            while let Some(exits) = pending.pop_ready() {
+            pending.push(sums.batch_id, sums);
+            while let Some(sums) = pending.pop_ready() {
                 let t = Instant::now();
-                detect(&exits, scene, &mut block, &mut tally);
-                counters.detection.record(t, exits.len());
-                on_batch(exits.photons, &tally);
-                let _ = free_tx.send(exits);
+                tally.add_batch(&sums);
+                counters.ordered_add.record(t, sums.len());
+                on_batch(sums.photons, &tally);
+                let _ = free_tx.send(sums);
             }
         }
         drop(free_tx);

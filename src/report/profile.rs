@@ -45,6 +45,7 @@ impl Profile {
             st("particle_interaction", &c.particle_interaction, true),
             st("interface_refraction", &c.interface_refraction, true),
             st("detection", &c.detection, false),
+            st("ordered_tally_add", &c.ordered_add, false),
             st("scalar_trace", &c.scalar_trace, false),
             st("lane_bookkeeping", &c.lanes, false),
             st("wait_worker_for_batch", &c.worker_wait, false),

@@ -1,10 +1,13 @@
 //! Detection: bin one batch's exit records into its statistical blocks' tallies (maps, face
-//! spectra, escape by angle, by hemisphere and by far-field direction (direct and diffuse apart), built-in
-//! escaped/direct/emitted spectra) and figures (power and XYZ per detector and central
-//! zone), heat maps from the heat deposits, and add each block to the run. Records are taken
-//! photon by photon, in event order,
-//! so every floating-point sum runs in one order whichever engine traced the batch. Runs on
-//! the collecting thread in batch order.
+//! spectra, escape by angle, by hemisphere and by far-field direction (direct and diffuse
+//! apart), built-in escaped/direct/emitted spectra) and figures (power and XYZ per detector
+//! and central zone), heat maps from the heat deposits, and convert each block to the run's
+//! fixed point (`BatchSums`). Records are taken photon by photon, in event order, so every
+//! floating-point sum runs in one order whichever engine or thread traced the batch.
+//!
+//! Runs on the thread that traced the batch, in any batch order: all that is left for the
+//! run tally is integer additions (`RunTally::add_batch`), made in batch order by the
+//! collecting thread.
 
 use crate::photon::heat::HeatDeposit;
 use crate::photon::{ExitBatch, ExitKind};
@@ -12,15 +15,17 @@ use crate::scene::Scene;
 use crate::tally::layout::{
     box_face_index, Hemisphere, BLOCK_EMITTED, BLOCK_ESCAPED, BLOCK_ESCAPED_DIRECT,
 };
-use crate::tally::{BatchTally, DetectorSpec, HeatGrid, RunTally, COMPONENTS};
+use crate::tally::{BatchSums, BatchTally, DetectorSpec, HeatGrid, COMPONENTS};
 
 /// Bin a whole batch (its records ordered by `ExitBatch::order_by_photon`) block by block
-/// into `block` and add each block to `run`; then record the batch as done.
-pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mut RunTally) {
+/// into the scratch `block`, and convert each block into `sums` (emptied first: it then
+/// holds exactly this batch).
+pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, sums: &mut BatchSums) {
     assert_eq!(exits.order.len(), exits.len(), "records ordered by photon");
     let k = exits.block_photons;
     debug_assert_eq!(exits.first_photon % k, 0, "batches start on a block");
     assert_eq!(exits.heat.order.len(), exits.heat.len(), "deposits ordered");
+    sums.reset(exits.batch_id, scene.fixed_scale());
     let heat_maps = heat_maps(scene, block.bins);
     let (mut next, mut next_heat) = (0, 0);
     for b in 0..exits.blocks() {
@@ -39,9 +44,8 @@ pub fn detect(exits: &ExitBatch, scene: &Scene, block: &mut BatchTally, run: &mu
             next_heat += 1;
         }
         close_block(exits, b, photons, scene, block);
-        run.add_block(block);
+        sums.add_block(block);
     }
-    run.record_batch(exits.batch_id);
 }
 
 /// Bin exit record `r` of `exits` into `tally` (adds).

@@ -106,6 +106,17 @@ impl FigureGroups {
         }
     }
 
+    /// As `add`, with the block's values already in fixed point of `unit`.
+    pub fn add_fixed(&mut self, block_id: u64, photons: u64, block_values: &[i128], unit: f64) {
+        self.unit = unit;
+        let g = (block_id % FIGURE_GROUPS as u64) as usize;
+        self.photons[g] += photons;
+        let w = self.figures * COMPONENTS;
+        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(block_values) {
+            *a += b;
+        }
+    }
+
     fn value(&self, g: usize, f: usize, c: usize) -> f64 {
         super::fixed::from_fixed(
             self.values[(g * self.figures + f) * COMPONENTS + c],

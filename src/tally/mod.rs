@@ -2,6 +2,7 @@
 //! totals with sums and sums of squares per batch, so every figure has a standard error
 //! (MCML's A and Ae). Tallies merge with `+=`.
 
+pub mod batch_sums;
 pub mod codec;
 pub mod digest;
 pub mod far_field;
@@ -15,6 +16,7 @@ pub mod merge;
 pub mod moments;
 mod restate;
 
+pub use batch_sums::BatchSums;
 pub use digest::tally_digest;
 pub use figures::{FigureGroups, FigureSet, COMPONENTS, FIGURE_GROUPS};
 pub use fixed::FixedScale;

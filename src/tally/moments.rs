@@ -7,8 +7,9 @@
 //! blocks, and so the tally, are the same bit for bit whatever the engine, thread count or
 //! batch size (any multiple of K).
 
+use super::batch_sums::BatchSums;
 use super::figures::{FigureGroups, COMPONENTS};
-use super::fixed::{from_fixed, to_fixed, FixedScale};
+use super::fixed::{from_fixed, FixedScale};
 use crate::photon::exits::BatchLedger;
 use serde::Deserialize;
 use serde::Serialize;
@@ -58,6 +59,11 @@ impl BatchTally {
 
     pub fn touched(&self) -> &[u32] {
         &self.touched
+    }
+
+    /// The cells (one spectrum) of block `block`.
+    pub fn block_cells(&self, block: usize) -> &[f64] {
+        &self.cells[block * self.bins..(block + 1) * self.bins]
     }
 
     /// Touched blocks, cells and figure sums, borrowed apart.
@@ -129,7 +135,7 @@ pub struct RunTally {
 }
 
 /// The fixed-point units (of the value and of its square) of ledger term `i`.
-fn ledger_units(s: &FixedScale, i: usize) -> (f64, f64) {
+pub(super) fn ledger_units(s: &FixedScale, i: usize) -> (f64, f64) {
     match LedgerTerm::ALL[i].unit() {
         LedgerUnit::Power => (s.power_w, s.power_sq),
         LedgerUnit::PhotonRate => (s.photons, s.photons_sq),
@@ -153,32 +159,36 @@ impl RunTally {
         }
     }
 
-    /// Add one statistical block.
+    /// Add one statistical block (converted as a batch's blocks are, `BatchSums`).
     pub fn add_block(&mut self, b: &BatchTally) {
-        let n = b.photons.max(1) as f64;
-        let (u, u2) = (self.scale.power_w, self.scale.power_sq);
-        for &blk in &b.touched {
-            let r = blk as usize * self.bins..(blk as usize + 1) * self.bins;
-            for i in r {
-                let x = b.cells[i];
-                if x == 0.0 {
-                    // adds nothing; most of a monochromatic photon's row (the conversion
-                    // of a zero is a library call)
-                    continue;
-                }
-                self.sum[i] += to_fixed(x, u);
-                self.sum_sq_per_n[i] += to_fixed(x * x / n, u2);
-            }
+        let mut s = BatchSums::new(self.scale);
+        s.add_block(b);
+        self.add_sums(&s);
+    }
+
+    /// Add a whole batch's sums (integer additions only) and record the batch as done.
+    pub fn add_batch(&mut self, s: &BatchSums) {
+        self.add_sums(s);
+        self.record_batch(s.batch_id);
+    }
+
+    fn add_sums(&mut self, s: &BatchSums) {
+        assert_eq!(s.scale, self.scale, "sums in the run's units");
+        for ((&i, &x), &x2) in s.cell.iter().zip(&s.sum).zip(&s.sum_sq_per_n) {
+            self.sum[i as usize] += x;
+            self.sum_sq_per_n[i as usize] += x2;
         }
-        for (i, x) in b.ledger.values().iter().enumerate() {
-            let (u, u2) = ledger_units(&self.scale, i);
-            self.ledger_sum[i] += to_fixed(*x, u);
-            self.ledger_sum_sq_per_n[i] += to_fixed(x * x / n, u2);
+        for i in 0..LEDGER_LEN {
+            self.ledger_sum[i] += s.ledger_sum[i];
+            self.ledger_sum_sq_per_n[i] += s.ledger_sum_sq_per_n[i];
         }
-        self.figures
-            .add(b.block_id, b.photons, &b.figure_values, self.scale.power_w);
-        self.photons += b.photons;
-        self.blocks += 1;
+        let w = s.figure_values.len() / s.figure_blocks.len().max(1);
+        for (k, &(block_id, photons)) in s.figure_blocks.iter().enumerate() {
+            let values = &s.figure_values[k * w..(k + 1) * w];
+            (self.figures).add_fixed(block_id, photons, values, self.scale.power_w);
+        }
+        self.photons += s.photons;
+        self.blocks += s.blocks;
     }
 
     /// Note that batch `batch_id` is complete (its blocks added).
