@@ -156,14 +156,13 @@ fn close_block(
     tally.add(BLOCK_EMITTED, &exits.emitted[b * nb..(b + 1) * nb]);
     // figures: power and XYZ of each touched block, added to the figures holding it
     let cmf = &scene.cmf;
-    let (touched, cells_all, figure_values) = tally.split_for_figures();
-    for &blk in touched {
-        let blk = blk as usize;
-        let members = &scene.figures.members[blk];
+    let (touched, rows, figure_values) = tally.split_for_figures();
+    for (row, &blk) in touched.iter().enumerate() {
+        let members = &scene.figures.members[blk as usize];
         if members.is_empty() {
             continue;
         }
-        let cells = &cells_all[blk * nb..(blk + 1) * nb];
+        let cells = &rows[row * nb..(row + 1) * nb];
         let mut v = [0.0; COMPONENTS];
         for k in 0..nb {
             let p = cells[k];

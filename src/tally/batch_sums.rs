@@ -66,9 +66,9 @@ impl BatchSums {
         let n = b.photons.max(1) as f64;
         let (u, u2) = (self.scale.power_w, self.scale.power_sq);
         let bins = b.bins;
-        for &blk in b.touched() {
+        for (row, &blk) in b.touched().iter().enumerate() {
             let first = blk as usize * bins;
-            for (k, &x) in b.block_cells(blk as usize).iter().enumerate() {
+            for (k, &x) in b.row(row).iter().enumerate() {
                 if x == 0.0 {
                     // adds nothing; most of a monochromatic photon's row (the conversion
                     // of a zero is a library call)
@@ -143,8 +143,8 @@ mod tests {
     fn add_block_before(run: &mut RunTally, b: &BatchTally) {
         let n = b.photons.max(1) as f64;
         let (u, u2) = (run.scale.power_w, run.scale.power_sq);
-        for &blk in b.touched() {
-            for (k, &x) in b.block_cells(blk as usize).iter().enumerate() {
+        for (row, &blk) in b.touched().iter().enumerate() {
+            for (k, &x) in b.row(row).iter().enumerate() {
                 let i = blk as usize * BINS + k;
                 if x == 0.0 {
                     continue;

@@ -27,14 +27,21 @@ pub fn block_photons(batch_size: u32) -> u64 {
     (1u64 << batch_size.trailing_zeros()).min(MAX_BLOCK_PHOTONS)
 }
 
-/// One block's binned exits: dense cells, with the list of touched blocks so that adding it
-/// to the run costs what the batch touched, not the whole layout.
+/// A layout block no row of the scratch holds.
+const NO_ROW: u32 = u32::MAX;
+
+/// One block's binned exits: a row of cells (one spectrum) for each layout block it touched,
+/// in the order first touched, so that adding it to the run costs what the block touched,
+/// not the whole layout, and each thread's scratch is sized by what a statistical block
+/// reaches (4 B per layout block for the row table), not by the layout's cells.
 #[derive(Clone, Debug)]
 pub struct BatchTally {
     pub bins: usize,
-    pub cells: Vec<f64>,
+    /// Row k holds the cells of layout block `touched[k]`.
+    rows: Vec<f64>,
     touched: Vec<u32>,
-    is_touched: Vec<bool>,
+    /// Per layout block: its row, or `NO_ROW`.
+    row_of: Vec<u32>,
     pub ledger: BatchLedger,
     pub photons: u64,
     /// The block's index in the run (its first photon / `block_photons`).
@@ -45,11 +52,12 @@ pub struct BatchTally {
 
 impl BatchTally {
     pub fn new(bins: usize, blocks: usize, figures: usize) -> Self {
+        assert!(u32::try_from(blocks).is_ok(), "layout blocks fit 32 bits");
         Self {
             bins,
-            cells: vec![0.0; bins * blocks],
+            rows: Vec::new(),
             touched: Vec::new(),
-            is_touched: vec![false; blocks],
+            row_of: vec![NO_ROW; blocks],
             ledger: BatchLedger::default(),
             photons: 0,
             block_id: 0,
@@ -57,53 +65,60 @@ impl BatchTally {
         }
     }
 
+    /// The layout blocks touched, in the order of their rows.
     pub fn touched(&self) -> &[u32] {
         &self.touched
     }
 
-    /// The cells (one spectrum) of block `block`.
-    pub fn block_cells(&self, block: usize) -> &[f64] {
-        &self.cells[block * self.bins..(block + 1) * self.bins]
+    /// The cells of the k-th touched block (`touched()[k]`).
+    pub fn row(&self, k: usize) -> &[f64] {
+        &self.rows[k * self.bins..(k + 1) * self.bins]
     }
 
-    /// Touched blocks, cells and figure sums, borrowed apart.
+    /// Touched blocks, their rows (row k for `touched[k]`) and figure sums, borrowed apart.
     pub fn split_for_figures(&mut self) -> (&[u32], &[f64], &mut [f64]) {
-        (&self.touched, &self.cells, &mut self.figure_values)
+        (&self.touched, &self.rows, &mut self.figure_values)
+    }
+
+    /// The first cell of block `block`'s row, the row zeroed and appended when first touched.
+    #[inline]
+    fn row_start(&mut self, block: usize) -> usize {
+        let mut k = self.row_of[block];
+        if k == NO_ROW {
+            k = self.touched.len() as u32;
+            self.row_of[block] = k;
+            self.touched.push(block as u32);
+            self.rows.resize(self.rows.len() + self.bins, 0.0);
+        }
+        k as usize * self.bins
     }
 
     /// Add `power` (one spectrum) into block `block`.
     #[inline]
     pub fn add(&mut self, block: usize, power: &[f64]) {
-        if !self.is_touched[block] {
-            self.is_touched[block] = true;
-            self.touched.push(block as u32);
-        }
-        let cells = &mut self.cells[block * self.bins..(block + 1) * self.bins];
+        let start = self.row_start(block);
+        let cells = &mut self.rows[start..start + self.bins];
         for (c, p) in cells.iter_mut().zip(power) {
             *c += p;
         }
     }
 
-    /// Add `value` into cell `cell` of the flat array (a detector whose cells are not
-    /// spectra: a heat map's voxels).
+    /// Add `value` into cell `cell` of the layout's flat array (a detector whose cells are
+    /// not spectra: a heat map's voxels).
     #[inline]
     pub fn add_cell(&mut self, cell: usize, value: f64) {
         let block = cell / self.bins;
-        if !self.is_touched[block] {
-            self.is_touched[block] = true;
-            self.touched.push(block as u32);
-        }
-        self.cells[cell] += value;
+        let start = self.row_start(block);
+        self.rows[start + (cell - block * self.bins)] += value;
     }
 
-    /// Zero what was touched, ready for the next block.
+    /// Empty, ready for the next block.
     pub fn reset(&mut self) {
         for &b in &self.touched {
-            let b = b as usize;
-            self.cells[b * self.bins..(b + 1) * self.bins].fill(0.0);
-            self.is_touched[b] = false;
+            self.row_of[b as usize] = NO_ROW;
         }
         self.touched.clear();
+        self.rows.clear();
         self.ledger = BatchLedger::default();
         self.photons = 0;
         self.figure_values.fill(0.0);
