@@ -7,7 +7,7 @@ use super::dispersion::interface_indices;
 use super::roulette::after_event;
 use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
-use crate::geometry::Face;
+use crate::geometry::{Face, Shape};
 use crate::optics::fresnel::fresnel_unpolarised;
 use crate::optics::reflect::{reflect, refract as snell};
 use crate::photon::batch::WORLD;
@@ -38,6 +38,9 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
         }
         Hit::Exit { body, face, normal } => {
             leave_body(batch, i, scene, body, face, normal, exits);
+            if batch.region[i] == WORLD && nothing_outside(scene) {
+                return leave_scene(batch, i, scene, exits);
+            }
             true
         }
         Hit::Enter { body, normal, .. } => {
@@ -55,6 +58,29 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
         &scene.run,
         &mut exits.ledgers[batch.photon[i] as usize],
     );
+}
+
+/// Whether a packet in the world, just out of a body, must escape: the scene is one slab
+/// and no surface (`Shape::entry` of a slab is none from any point between its faces: the
+/// ray's interval starts at least a thickness behind it).
+#[inline(always)]
+fn nothing_outside(scene: &Scene) -> bool {
+    scene.surfaces.is_empty()
+        && scene.bodies.len() == 1
+        && matches!(scene.bodies[0].shape, Shape::Slab { .. })
+}
+
+/// Out of the only body into the world, with nothing to hit: roulette, then the world
+/// segment (booked, as `hop` books it) and the escape, without searching the world.
+#[inline(always)]
+fn leave_scene(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitBatch) {
+    let ledger = &mut exits.ledgers[batch.photon[i] as usize];
+    after_event(batch, i, &scene.run, ledger);
+    if batch.fate[i] != Fate::Propagating {
+        return;
+    }
+    ledger[LedgerTerm::Segments] += 1.0;
+    escape(batch, i, scene, exits);
 }
 
 /// Nothing ahead: the packet leaves the scene, recorded as an escape.
