@@ -347,9 +347,12 @@ refractive_index = 1.5
                     }
                     assert_eq!(b.weight[i], 1.0, "the split keeps the weight");
                 }
-                // an exit record for every photon that left the slab
+                // an exit record for every photon that left the slab, and (nothing else in
+                // the scene) its escape at once
                 let left = if leaving { N as f64 - reflected } else { 0.0 };
-                assert_eq!(exits.len() as f64, left);
+                let escapes = exits.kind.iter().filter(|k| **k == ExitKind::Escape).count();
+                assert_eq!(exits.len() as f64, 2.0 * left);
+                assert_eq!(escapes as f64, left);
                 if r >= 1.0 {
                     assert_eq!(reflected, N as f64, "total internal reflection");
                     continue;
