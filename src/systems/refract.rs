@@ -350,7 +350,11 @@ refractive_index = 1.5
                 // an exit record for every photon that left the slab, and (nothing else in
                 // the scene) its escape at once
                 let left = if leaving { N as f64 - reflected } else { 0.0 };
-                let escapes = exits.kind.iter().filter(|k| **k == ExitKind::Escape).count();
+                let escapes = exits
+                    .kind
+                    .iter()
+                    .filter(|k| **k == ExitKind::Escape)
+                    .count();
                 assert_eq!(exits.len() as f64, 2.0 * left);
                 assert_eq!(escapes as f64, left);
                 if r >= 1.0 {
