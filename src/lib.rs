@@ -6,12 +6,14 @@
 //!
 //! ```text
 //! config (TOML) -> scene::load (validated, immutable: grid, media, geometry, detectors)
-//!   -> engine::trace: [emission] --chan--> [transport workers x N] --chan--> [detection]
-//!        photon i: stream (seed, i)   wavefront loop per batch:      bins exits into
-//!                                       transport (free flight)      tallies with moments
-//!                                       particle interaction         over fixed blocks of
-//!                                       interface refraction         photons (by index)
-//!                                       roulette, compaction
+//!   -> engine::trace: [transport workers x N, each keeping its lanes full] --chan--> [tally]
+//!        photon i: stream (seed, i)   emission into dead lanes        adds each batch's
+//!                                       transport (free flight)       fixed-point sums in
+//!                                       particle interaction          batch order (exact
+//!                                       interface refraction          integers: any order
+//!                                       roulette                      gives the same bits)
+//!                                     detection of each finished batch: exits binned into
+//!                                       block sums over fixed blocks of photons (by index)
 //!   -> report (summary.json, PNG map, CSV spectra)
 //! ```
 //! Systems are plain functions over batch columns (`systems`); the driver that chains them

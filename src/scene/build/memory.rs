@@ -6,9 +6,11 @@ use crate::scene::field::{fail, FieldError};
 use crate::tally::{DetectorSpec, TallyLayout};
 
 /// Bytes held at once per tally cell (one bin of one block): the run's sum and sum of
-/// squares (i128 each, 32 B; `tally::moments::RunTally`), the collector's block scratch
-/// (f64, 8 B; `BatchTally`: there is one, on the detection thread; transport workers hold
-/// batch buffers only, sized by `batch_size` x bins, not by the layout), the copy a tally
+/// squares (i128 each, 32 B; `tally::moments::RunTally`), a block scratch (f64, 8 B;
+/// `BatchTally`: one per tracing thread, which detects its own batches; each holds rows only
+/// for the layout blocks its statistical block touched, so it is far below the layout where
+/// the light reaches a few detectors, but this counts one, and a run whose every block
+/// reaches the whole layout holds up to one per thread), the copy a tally
 /// file or checkpoint is written from (32 B), and its encoded payload (bincode varints, at
 /// most 17 B per i128, 34 B).
 pub const BYTES_PER_CELL: u64 = 32 + 8 + 32 + 34;
