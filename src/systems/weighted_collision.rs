@@ -27,10 +27,13 @@ pub(super) fn weighted_outcome(
     let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
     let fl = (m.fluorescence.as_ref()).filter(|fl| fl.quantum_yield[k] > 0.0);
     let re = if fl.is_some() { b } else { 0.0 };
-    // the albedos sum to one up to rounding: the weight never grows
-    let kept = (a + re).min(1.0);
+    // the lost share from its own parts (binder, and grains that do not re-emit here), not
+    // as 1 - a - re: where nothing is lost it is exactly 0, the weight stays exactly w and
+    // no heat deposit of rounding size is recorded at every collision
+    let loss = m.binder_albedo[k] + (b - re);
+    let kept = (1.0 - loss).max(0.0);
     let w = batch.weight[i];
-    let heat_w = w * (1.0 - kept);
+    let heat_w = w * loss.min(1.0);
     if scene.run.loss_split {
         // the host's share, and the fluorophore's where it does not re-emit
         book_heat_split(ledger, w * m.binder_albedo[k], w * (b - re), 0.0);
@@ -62,7 +65,11 @@ mod tests {
 
     /// Binder absorption 1, scattering 3, phosphor absorption 2 per mm, QY 0.8.
     fn scene() -> Scene {
-        scene_from_toml(
+        scene_from_toml(&scene_text(1.0, 2.0))
+    }
+
+    fn scene_text(binder_per_mm: f64, phosphor_per_mm: f64) -> String {
+        format!(
             r#"
 [run]
 estimator = "monochromatic"
@@ -77,21 +84,21 @@ kind = "pencil"
 position_mm = [0.0, 0.0, 2.0]
 direction = [0.0, 0.0, -1.0]
 power_w = 1.0
-spectrum = { gaussian = { peak_nm = 450.0, fwhm_nm = 20.0 } }
+spectrum = {{ gaussian = {{ peak_nm = 450.0, fwhm_nm = 20.0 }} }}
 [body.slab]
 shape = "slab"
 z_min_mm = 0.0
 z_max_mm = 1.0
 refractive_index = 1.0
-absorption_per_mm = 1.0
+absorption_per_mm = {binder_per_mm}
 [body.slab.scattering]
 mu_s_per_mm = 3.0
 g = 0.0
-fluorophore_absorption_per_mm = 2.0
+fluorophore_absorption_per_mm = {phosphor_per_mm}
 [body.slab.scattering.fluorescence]
 quantum_yield = 0.8
-yield_matrix = { parametric = { emission_peak_nm = 560.0, emission_fwhm_nm = 80.0, reference_excitation_nm = 450.0, peak_shift_per_nm = 0.3 } }
-"#,
+yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 80.0, reference_excitation_nm = 450.0, peak_shift_per_nm = 0.3 }} }}
+"#
         )
     }
 
@@ -101,8 +108,8 @@ yield_matrix = { parametric = { emission_peak_nm = 560.0, emission_fwhm_nm = 80.
         let m = &scene.media[1];
         let k = 3;
         let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
-        let kept = a + b;
-        assert!(kept < 0.95, "the binder absorbs: kept {kept}");
+        let kept = 1.0 - m.binder_albedo[k];
+        assert!((kept - (a + b)).abs() < 1e-15 && kept < 0.95, "kept {kept}");
         let n = 50_000;
         let mut batch = PhotonBatch::new(scene.grid.bins);
         for p in 0..n as u64 {
@@ -145,5 +152,47 @@ yield_matrix = { parametric = { emission_peak_nm = 560.0, emission_fwhm_nm = 80.
         let exp = [n as f64 * p, n as f64 * (1.0 - p)];
         let r = chi2_test(&obs, &exp, 5.0, 0.01, 1);
         assert!(r.passed, "{}", r.table);
+    }
+
+    #[test]
+    fn nothing_lost_leaves_the_weight_exact_and_no_heat() {
+        // no binder absorption, a phosphor that re-emits: a scattered photon keeps exactly
+        // its weight and books no heat (a deposit of rounding size would be recorded at
+        // every collision); 3 and 0.7 per mm: albedos 3 / 3.7 and 0.7 / 3.7 sum to 1 - 1 ulp
+        let scene = scene_from_toml(&scene_text(0.0, 0.7));
+        let m = &scene.media[1];
+        assert_ne!(m.scatter_albedo[3] + m.phosphor_albedo[3], 1.0);
+        let k = 3;
+        let mut batch = PhotonBatch::new(scene.grid.bins);
+        for p in 0..2000u64 {
+            let rng = crate::rng::BatchRng::for_photon(4, p);
+            let i = batch.push(
+                DVec3::new(0.0, 0.0, 0.5),
+                DVec3::NEG_Z,
+                1.0,
+                k as u16,
+                1,
+                0,
+                rng,
+            );
+            batch.row_mut(i)[k] = 1.0;
+            batch.fate[i] = Fate::Collided;
+        }
+        let mut exits = ExitBatch::default();
+        exits.reset(scene.grid.bins, 0, 1, 1);
+        interact(&mut batch, &scene, &mut exits, &mut Vec::new());
+        let fl = scene.media[1].fluorescence.as_ref().unwrap();
+        let mut stokes = 0.0;
+        for i in 0..batch.len() {
+            let j = batch.bin[i] as usize;
+            if j == k && batch.weight[i] == 1.0 {
+                continue;
+            }
+            let factor = fl.quantum_yield[k] * scene.lambda_nm[k] / scene.lambda_nm[j];
+            assert_eq!(batch.weight[i], factor);
+            stokes += 1.0 - factor;
+        }
+        assert!(stokes > 0.0, "some photons re-emitted");
+        assert_eq!(exits.ledgers[0][LedgerTerm::Heat], stokes);
     }
 }
