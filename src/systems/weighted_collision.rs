@@ -102,18 +102,12 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         )
     }
 
-    #[test]
-    fn survivors_split_by_albedo_and_the_rest_is_heat() {
-        let scene = scene();
-        let m = &scene.media[1];
-        let k = 3;
-        let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
-        let kept = 1.0 - m.binder_albedo[k];
-        assert!((kept - (a + b)).abs() < 1e-15 && kept < 0.95, "kept {kept}");
-        let n = 50_000;
+    /// `n` photons of weight 1 collided in bin `k` inside the slab, through `interact`,
+    /// all booked in one ledger.
+    fn collide_all(scene: &Scene, k: usize, n: usize, seed: u64) -> (PhotonBatch, ExitBatch) {
         let mut batch = PhotonBatch::new(scene.grid.bins);
         for p in 0..n as u64 {
-            let rng = crate::rng::BatchRng::for_photon(9, p);
+            let rng = crate::rng::BatchRng::for_photon(seed, p);
             let i = batch.push(
                 DVec3::new(0.0, 0.0, 0.5),
                 DVec3::NEG_Z,
@@ -128,7 +122,20 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         }
         let mut exits = ExitBatch::default();
         exits.reset(scene.grid.bins, 0, 1, 1);
-        interact(&mut batch, &scene, &mut exits, &mut Vec::new());
+        interact(&mut batch, scene, &mut exits, &mut Vec::new());
+        (batch, exits)
+    }
+
+    #[test]
+    fn survivors_split_by_albedo_and_the_rest_is_heat() {
+        let scene = scene();
+        let m = &scene.media[1];
+        let k = 3;
+        let (a, b) = (m.scatter_albedo[k], m.phosphor_albedo[k]);
+        let kept = 1.0 - m.binder_albedo[k];
+        assert!((kept - (a + b)).abs() < 1e-15 && kept < 0.95, "kept {kept}");
+        let n = 50_000;
+        let (batch, exits) = collide_all(&scene, k, n, 9);
         let fl = m.fluorescence.as_ref().unwrap();
         let (mut scattered, mut heat) = (0.0, 0.0);
         for i in 0..n {
@@ -163,24 +170,7 @@ yield_matrix = {{ parametric = {{ emission_peak_nm = 560.0, emission_fwhm_nm = 8
         let m = &scene.media[1];
         assert_ne!(m.scatter_albedo[3] + m.phosphor_albedo[3], 1.0);
         let k = 3;
-        let mut batch = PhotonBatch::new(scene.grid.bins);
-        for p in 0..2000u64 {
-            let rng = crate::rng::BatchRng::for_photon(4, p);
-            let i = batch.push(
-                DVec3::new(0.0, 0.0, 0.5),
-                DVec3::NEG_Z,
-                1.0,
-                k as u16,
-                1,
-                0,
-                rng,
-            );
-            batch.row_mut(i)[k] = 1.0;
-            batch.fate[i] = Fate::Collided;
-        }
-        let mut exits = ExitBatch::default();
-        exits.reset(scene.grid.bins, 0, 1, 1);
-        interact(&mut batch, &scene, &mut exits, &mut Vec::new());
+        let (batch, exits) = collide_all(&scene, k, 2000, 4);
         let fl = scene.media[1].fluorescence.as_ref().unwrap();
         let mut stokes = 0.0;
         for i in 0..batch.len() {
