@@ -46,14 +46,16 @@ fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
-/// CCT and Duv of a CIE 1960 chromaticity `uv`. Returns `None` for a non-finite input or when
-/// the nearest locus point lies at the end of the searched range (1000 or 100000 K), where
-/// the stimulus is too far from any white for a CCT to mean anything (a saturated blue, say).
-/// A result with |Duv| > [`DUV_LIMIT`] is returned but is, by CIE 15, not a proper CCT.
-pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
-    if !(uv[0].is_finite() && uv[1].is_finite()) {
-        return None;
-    }
+/// The table's three rows around its point nearest `uv`, with the root search's bracket:
+/// (ln T, `falling`) at the outer two, exact from the table.
+struct Bracket {
+    rows: &'static [LocusRow],
+    lo: (f64, f64),
+    hi: (f64, f64),
+}
+
+/// The bracket about `uv`'s nearest table point; `None` where that is an end of the table.
+fn bracket(uv: [f64; 2]) -> Option<Bracket> {
     let table = locus_table();
     let nearest = (0..table.len())
         .min_by(|&a, &b| dist2(uv, table[a].uv).total_cmp(&dist2(uv, table[b].uv)))
@@ -62,7 +64,23 @@ pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
         return None;
     }
     let end = |r: &LocusRow| (r.ln_t, falling(uv, r.uv, r.slope));
-    let (lo, hi) = (end(&table[nearest - 1]), end(&table[nearest + 1]));
+    Some(Bracket {
+        rows: &table[nearest - 1..=nearest + 1],
+        lo: end(&table[nearest - 1]),
+        hi: end(&table[nearest + 1]),
+    })
+}
+
+/// CCT and Duv of a CIE 1960 chromaticity `uv`. Returns `None` for a non-finite input or when
+/// the nearest locus point lies at the end of the searched range (1000 or 100000 K), where
+/// the stimulus is too far from any white for a CCT to mean anything (a saturated blue, say).
+/// A result with |Duv| > [`DUV_LIMIT`] is returned but is, by CIE 15, not a proper CCT.
+pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
+    if !(uv[0].is_finite() && uv[1].is_finite()) {
+        return None;
+    }
+    let b = bracket(uv)?;
+    let (lo, hi) = (b.lo, b.hi);
     // the last exact point evaluated, kept for Duv
     let last = Cell::new((f64::NAN, [0.0; 2]));
     // the nearest point is where the distance stops falling
@@ -71,7 +89,7 @@ pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
         last.set((ln_t, p));
         falling(uv, p, slope)
     };
-    let ln_t = refine(&at, uv, &table[nearest - 1..=nearest + 1], lo, hi)
+    let ln_t = refine(&at, uv, &b)
         .or_else(|| illinois(at, lo, hi, 1e-13))
         .unwrap_or_else(|| {
             // no sign change (the distance not unimodal there): search the distance itself
@@ -91,27 +109,21 @@ pub fn cct_duv(uv: [f64; 2]) -> Option<CctDuv> {
 }
 
 /// Where the distance from `uv` stops falling: first on the table's Hermite locus over the
-/// three `rows` around the nearest (between the bracket `lo`, `hi`, which the table gives
-/// exactly), then by the secant method on the exact locus `at` from that estimate and a
+/// bracket's three rows, then by the secant method on the exact locus `at` from that estimate and a
 /// point 1e-9 beside it in ln T. The estimate is off by about 1e-10 (the table's points by at
 /// most 2e-11 in (u, v)), so the secant converges in two or three exact evaluations instead
 /// of the seven of a search over the whole bracket (regula falsi from a bracket with one end
 /// that close to the root halves its distance per step instead). `None` where a step would
 /// leave the bracket or it does not converge: the caller searches the bracket then.
-fn refine(
-    at: &impl Fn(f64) -> f64,
-    uv: [f64; 2],
-    rows: &[LocusRow],
-    lo: (f64, f64),
-    hi: (f64, f64),
-) -> Option<f64> {
+fn refine(at: &impl Fn(f64) -> f64, uv: [f64; 2], b: &Bracket) -> Option<f64> {
+    let rows = b.rows;
     let on_table = |ln_t: f64| {
         let a = if ln_t < rows[1].ln_t { 0 } else { 1 };
         let (p, slope) = super::locus_table::between(&rows[a], &rows[a + 1], ln_t);
         falling(uv, p, slope)
     };
-    let (min, max) = (lo.0.min(hi.0), lo.0.max(hi.0));
-    let mut x0 = illinois(on_table, lo, hi, 1e-12)?;
+    let (min, max) = (b.lo.0.min(b.hi.0), b.lo.0.max(b.hi.0));
+    let mut x0 = illinois(on_table, b.lo, b.hi, 1e-12)?;
     let mut f0 = at(x0);
     let mut x1 = x0 + 1e-9;
     let mut f1 = at(x1);
@@ -258,7 +270,6 @@ mod tests {
 
     #[test]
     fn the_table_estimate_leaves_three_exact_evaluations() {
-        let table = locus_table();
         let points = [
             [0.20, 0.31],
             [0.22, 0.33],
@@ -270,21 +281,17 @@ mod tests {
         for uv in points.into_iter().chain(
             [2000.0, 4000.0, 6500.0, 20000.0].map(|t| planckian_spd(t).xyz().uv_1960().unwrap()),
         ) {
-            let nearest = (0..table.len())
-                .min_by(|&a, &b| dist2(uv, table[a].uv).total_cmp(&dist2(uv, table[b].uv)))
-                .unwrap();
-            let end = |r: &LocusRow| (r.ln_t, falling(uv, r.uv, r.slope));
-            let (lo, hi) = (end(&table[nearest - 1]), end(&table[nearest + 1]));
+            let b = bracket(uv).unwrap();
             let calls = Cell::new(0);
             let at = |ln_t: f64| {
                 calls.set(calls.get() + 1);
                 let (p, slope) = planckian_uv_with_slope(ln_t.exp());
                 falling(uv, p, slope)
             };
-            let fast = refine(&at, uv, &table[nearest - 1..=nearest + 1], lo, hi).unwrap();
+            let fast = refine(&at, uv, &b).unwrap();
             most = most.max(calls.get());
             let n = calls.get();
-            let full = illinois(at, lo, hi, 1e-15).unwrap();
+            let full = illinois(at, b.lo, b.hi, 1e-15).unwrap();
             println!("{uv:?}: {n} evaluations, {:.1e}", fast - full);
             worst = worst.max((fast - full).abs());
         }
