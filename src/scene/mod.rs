@@ -88,6 +88,10 @@ pub struct Scene {
     pub contacts: contact::Contacts,
     /// Sorted by descending priority (the first hit among coplanar surfaces wins).
     pub surfaces: Vec<OpaqueSurface>,
+    /// A packet that leaves a body into the world escapes the scene at once: the scene is
+    /// one slab and no surface (a slab's `Shape::entry` is none from any point between its
+    /// faces: the ray's interval starts at least a thickness behind it).
+    pub exit_escapes: bool,
     pub sources: Vec<Source>,
     /// Cumulative source powers normalised to 1 (docs/model.md, "Sources and emission").
     pub source_cdf: Vec<f64>,

@@ -7,7 +7,7 @@ use super::dispersion::interface_indices;
 use super::roulette::after_event;
 use crate::config::ReflectionKind;
 use crate::geometry::sampling::sample_lambertian;
-use crate::geometry::{Face, Shape};
+use crate::geometry::Face;
 use crate::optics::fresnel::fresnel_unpolarised;
 use crate::optics::reflect::{reflect, refract as snell};
 use crate::photon::batch::WORLD;
@@ -38,7 +38,7 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
         }
         Hit::Exit { body, face, normal } => {
             leave_body(batch, i, scene, body, face, normal, exits);
-            if batch.region[i] == WORLD && nothing_outside(scene) {
+            if batch.region[i] == WORLD && scene.exit_escapes {
                 return leave_scene(batch, i, scene, exits);
             }
             true
@@ -58,16 +58,6 @@ pub fn cross(batch: &mut PhotonBatch, i: usize, scene: &Scene, exits: &mut ExitB
         &scene.run,
         &mut exits.ledgers[batch.photon[i] as usize],
     );
-}
-
-/// Whether a packet in the world, just out of a body, must escape: the scene is one slab
-/// and no surface (`Shape::entry` of a slab is none from any point between its faces: the
-/// ray's interval starts at least a thickness behind it).
-#[inline(always)]
-fn nothing_outside(scene: &Scene) -> bool {
-    scene.surfaces.is_empty()
-        && scene.bodies.len() == 1
-        && matches!(scene.bodies[0].shape, Shape::Slab { .. })
 }
 
 /// Out of the only body into the world, with nothing to hit: roulette, then the world

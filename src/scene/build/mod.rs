@@ -96,7 +96,11 @@ fn build(loaded: &LoadedConfig) -> Result<Scene, FieldError> {
         .map(|cz| colour::zone(cz, &layout, &mut figures))
         .transpose()?;
 
+    let exit_escapes = surfaces.is_empty()
+        && bodies.len() == 1
+        && matches!(bodies[0].shape, crate::geometry::Shape::Slab { .. });
     Ok(Scene {
+        exit_escapes,
         name: loaded.name.clone(),
         config_toml: loaded.resolved_toml.clone(),
         config_dir: loaded.dir.clone(),
