@@ -123,9 +123,7 @@ impl<'s> Lanes<'s> {
                     let (scene, w) = (self.scene, self.weight_w);
                     emit_photon(&mut self.lanes, lane, scene, g, w, &mut f.exits);
                     let i = lane.unwrap_or(self.lanes.len() - 1);
-                    let j = self.lanes.photon[i] as usize;
-                    self.staging.ledgers[tag0 + j] = f.exits.ledgers[j];
-                    self.lanes.photon[i] = (tag0 + j) as u32;
+                    stage(&mut self.lanes.photon[i], tag0, &f.exits, &mut self.staging);
                 }
             } else {
                 let from = self.fresh.len();
@@ -136,10 +134,8 @@ impl<'s> Lanes<'s> {
                     self.weight_w,
                     &mut f.exits,
                 );
-                for k in from..self.fresh.len() {
-                    let j = self.fresh.photon[k] as usize;
-                    self.staging.ledgers[tag0 + j] = f.exits.ledgers[j];
-                    self.fresh.photon[k] = (tag0 + j) as u32;
+                for photon in &mut self.fresh.photon[from..] {
+                    stage(photon, tag0, &f.exits, &mut self.staging);
                 }
             }
             emitted += n as usize;
@@ -301,6 +297,14 @@ impl<'s> Lanes<'s> {
         }
         s.heat.clear();
     }
+}
+
+/// A photon just emitted as `photon` (its index in its batch, whose exits are `exits`, in
+/// ring slot `tag0 / batch_size`): its emission ledger staged and `photon` made its tag.
+fn stage(photon: &mut u32, tag0: usize, exits: &ExitBatch, staging: &mut ExitBatch) {
+    let j = *photon as usize;
+    staging.ledgers[tag0 + j] = exits.ledgers[j];
+    *photon = (tag0 + j) as u32;
 }
 
 #[cfg(test)]
