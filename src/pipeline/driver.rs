@@ -14,8 +14,8 @@
 //! batches in flight, not by the photon count.
 
 use super::counters::StageCounters;
-use super::in_order::InOrder;
 use super::lanes::{Lanes, FLIGHTS};
+use super::ordered_tally::OrderedTally;
 use crate::photon::ExitBatch;
 use crate::scene::Scene;
 use crate::systems::detect::detect;
@@ -111,8 +111,7 @@ impl Sink for Handover<'_, '_> {
 /// worker's sums added to the run tally in batch order; used sums back to the workers.
 struct Collector<'a, 's> {
     binner: Binner<'s>,
-    pending: InOrder<BatchSums>,
-    tally: RunTally,
+    ordered: OrderedTally,
     counters: StageCounters,
     from_workers: Receiver<BatchSums>,
     free: Sender<BatchSums>,
@@ -121,20 +120,14 @@ struct Collector<'a, 's> {
 
 impl Collector<'_, '_> {
     fn accept(&mut self, sums: BatchSums) {
-        self.pending.push(sums.batch_id, sums);
-        while let Some(s) = self.pending.pop_ready() {
-            let t = Instant::now();
-            self.tally.add_batch(&s);
-            self.counters.ordered_add.record(t, s.len());
-            (self.on_batch)(s.photons, &self.tally);
-            let _ = self.free.send(s);
-        }
+        let (counters, on_batch) = (&mut self.counters, &mut *self.on_batch);
+        self.ordered.accept(sums, counters, on_batch, &self.free);
     }
 
     /// Wait (parked) for the other workers' batches until batch `end` is due or every
     /// worker has gone.
     fn drain(&mut self, end: u64) {
-        while self.pending.next() < end {
+        while self.ordered.pending.next() < end {
             let t = Instant::now();
             let Ok(s) = self.from_workers.recv() else {
                 break;
@@ -219,14 +212,9 @@ pub fn run_pipeline_from(
     // room for a few batches per worker: a full channel parks the sender, never spins long
     let (done_tx, done_rx) = bounded::<BatchSums>(FLIGHTS * threads);
     let (free_tx, free_rx) = unbounded::<BatchSums>();
-    let tally = resume.unwrap_or_else(|| {
-        let (bins, blocks, figures) = (scene.grid.bins, scene.layout.blocks, scene.figures.len());
-        RunTally::new(bins, blocks, figures, scene.fixed_scale())
-    });
     let mut collector = Collector {
         binner: Binner::new(scene, free_rx.clone()),
-        pending: InOrder::new(batches.start),
-        tally,
+        ordered: OrderedTally::new(scene, resume, batches.start),
         counters: StageCounters::default(),
         from_workers: done_rx,
         free: free_tx,
@@ -257,8 +245,8 @@ pub fn run_pipeline_from(
         }
     });
     RunResult {
-        interrupted: collector.pending.next() < batches.end,
-        tally: collector.tally,
+        interrupted: collector.ordered.pending.next() < batches.end,
+        tally: collector.ordered.tally,
         wall_s: start.elapsed().as_secs_f64(),
         counters: collector.counters,
         threads,

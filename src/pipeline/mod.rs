@@ -9,6 +9,7 @@ pub mod counters;
 pub mod driver;
 pub mod in_order;
 pub mod lanes;
+pub mod ordered_tally;
 pub mod scalar;
 pub mod trace;
 

@@ -8,7 +8,7 @@
 
 use super::counters::StageCounters;
 use super::driver::RunResult;
-use super::in_order::InOrder;
+use super::ordered_tally::OrderedTally;
 use crate::config::Estimator;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
@@ -139,10 +139,7 @@ pub fn run_scalar_from(
     }
     // each batch's sums with whether it was traced to the end
     let (done_tx, done_rx) = bounded::<(BatchSums, bool)>(pool);
-    let mut tally = resume.unwrap_or_else(|| {
-        let (bins, blocks, figures) = (scene.grid.bins, scene.layout.blocks, scene.figures.len());
-        RunTally::new(bins, blocks, figures, scene.fixed_scale())
-    });
+    let mut ordered = OrderedTally::new(scene, resume, batches.start);
     let mut counters = StageCounters::default();
     let mut interrupted = false;
     std::thread::scope(|s| {
@@ -154,8 +151,7 @@ pub fn run_scalar_from(
             })
             .collect();
         drop(done_tx);
-        let mut pending: InOrder<BatchSums> = InOrder::new(batches.start);
-        while pending.next() < batches.end {
+        while ordered.pending.next() < batches.end {
             let t = Instant::now();
             let Ok((sums, complete)) = done_rx.recv() else {
                 interrupted = true;
@@ -168,14 +164,7 @@ pub fn run_scalar_from(
                 let _ = free_tx.send(sums);
                 continue;
             }
-            pending.push(sums.batch_id, sums);
-            while let Some(sums) = pending.pop_ready() {
-                let t = Instant::now();
-                tally.add_batch(&sums);
-                counters.ordered_add.record(t, sums.len());
-                on_batch(sums.photons, &tally);
-                let _ = free_tx.send(sums);
-            }
+            ordered.accept(sums, &mut counters, on_batch, &free_tx);
         }
         drop(free_tx);
         for h in handles {
@@ -183,7 +172,7 @@ pub fn run_scalar_from(
         }
     });
     RunResult {
-        tally,
+        tally: ordered.tally,
         wall_s: start.elapsed().as_secs_f64(),
         counters,
         threads,
