@@ -39,7 +39,7 @@ pub fn rotate_by_turns(axis: DVec3, cos_theta: f64, azimuth_turns: f64) -> DVec3
 /// result is renormalised: directions are rotated again at every scattering event, and without
 /// it rounding errors would compound over long random walks.
 #[inline(always)]
-pub fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
+fn rotate_by_sin_cos(axis: DVec3, cos_theta: f64, sin_phi: f64, cos_phi: f64) -> DVec3 {
     let cos_theta = cos_theta.clamp(-1.0, 1.0);
     // |cos_theta| <= 1 rounds cos_theta^2 to at most 1, so no max(0) is needed
     let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
