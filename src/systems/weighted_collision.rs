@@ -30,13 +30,13 @@ pub(super) fn weighted_outcome(
     // the lost share from its own parts (binder, and grains that do not re-emit here), not
     // as 1 - a - re: where nothing is lost it is exactly 0, the weight stays exactly w and
     // no heat deposit of rounding size is recorded at every collision
-    let loss = m.binder_albedo[k] + (b - re);
+    let (host, not_re_emitted) = (m.binder_albedo[k], b - re);
+    let loss = host + not_re_emitted;
     let kept = (1.0 - loss).max(0.0);
     let w = batch.weight[i];
     let heat_w = w * loss.min(1.0);
     if scene.run.loss_split {
-        // the host's share, and the fluorophore's where it does not re-emit
-        book_heat_split(ledger, w * m.binder_albedo[k], w * (b - re), 0.0);
+        book_heat_split(ledger, w * host, w * not_re_emitted, 0.0);
     }
     if !(kept > 0.0) {
         return (Outcome::Absorbed, w);
