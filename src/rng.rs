@@ -65,6 +65,16 @@ impl BatchRng {
         1.0 - self.uniform()
     }
 
+    /// A unit-mean exponential variate, `-ln(u)` in law: Marsaglia and Tsang's ziggurat
+    /// (`rand_distr::Exp1`, 256 layers). Nearly every draw costs one 64-bit output, a table
+    /// look-up and a comparison, where `-ln(u)` costs a logarithm; the rare draws outside a
+    /// layer's rectangle take further outputs from the same stream.
+    #[inline(always)]
+    pub fn exponential(&mut self) -> f64 {
+        use rand_distr::Distribution;
+        rand_distr::Exp1.sample(self)
+    }
+
     /// Raw 64 random bits: one xoshiro256++ step.
     #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
@@ -78,6 +88,23 @@ impl BatchRng {
         s[2] ^= t;
         s[3] = s[3].rotate_left(45);
         out
+    }
+}
+
+/// The stream as a `rand_core` generator, so `rand_distr`'s samplers can draw from it.
+impl rand_core::RngCore for BatchRng {
+    #[inline(always)]
+    fn next_u32(&mut self) -> u32 {
+        (BatchRng::next_u64(self) >> 32) as u32
+    }
+
+    #[inline(always)]
+    fn next_u64(&mut self) -> u64 {
+        BatchRng::next_u64(self)
+    }
+
+    fn fill_bytes(&mut self, dst: &mut [u8]) {
+        rand_core::impls::fill_bytes_via_next(self, dst)
     }
 }
 
@@ -124,5 +151,45 @@ mod tests {
         // standard error of the mean of U(0,1) is sqrt(1/12/n)
         let z = (mean - 0.5) / (1.0 / 12.0 / n as f64).sqrt();
         assert!(z.abs() < 4.0, "z = {z}");
+    }
+
+    #[test]
+    fn exponential_is_unit_exponential_into_the_ziggurat_tail() {
+        use crate::stats::chi2::{chi2_test, histogram, histogram_expected_from_cdf};
+        // 2e6 draws, 120 bins of 0.1 out to 12 (past the ziggurat's base layer at 7.70,
+        // whose tail has its own sampler) and one bin to infinity
+        let n = 2_000_000;
+        let mut r = BatchRng::from_seed(2024);
+        let x: Vec<f64> = (0..n).map(|_| r.exponential()).collect();
+        assert!(x.iter().all(|v| v.is_finite() && *v >= 0.0));
+        let mut edges: Vec<f64> = (0..=120).map(|k| k as f64 * 0.1).collect();
+        edges.push(f64::INFINITY);
+        let obs = histogram(x.iter().copied(), &edges);
+        let exp = histogram_expected_from_cdf(&edges, |v| -(-v).exp_m1(), n as f64);
+        let t = chi2_test(&obs, &exp, 5.0, 0.01, 1);
+        assert!(t.passed, "{}", t.table);
+        // the tail beyond the base layer, by itself: its count against exp(-7.7) n
+        let tail = x.iter().filter(|v| **v > 7.7).count() as f64;
+        let want = (-7.7f64).exp() * n as f64;
+        assert!(
+            (tail - want).abs() < 4.0 * want.sqrt(),
+            "tail {tail} vs {want}"
+        );
+        // unit mean within 4 standard errors (the standard deviation equals the mean)
+        let mean = x.iter().sum::<f64>() / n as f64;
+        assert!((mean - 1.0).abs() < 4.0 / (n as f64).sqrt(), "mean {mean}");
+    }
+
+    #[test]
+    fn exponential_takes_its_bits_from_the_stream() {
+        // the same stream gives the same variates, and a stream one step ahead others
+        let (mut a, mut b) = (BatchRng::from_seed(5), BatchRng::from_seed(5));
+        let mut c = BatchRng::from_seed(5);
+        c.next_u64();
+        for _ in 0..1000 {
+            let (x, y, z) = (a.exponential(), b.exponential(), c.exponential());
+            assert_eq!(x.to_bits(), y.to_bits());
+            assert_ne!(x.to_bits(), z.to_bits());
+        }
     }
 }

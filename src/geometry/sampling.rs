@@ -80,7 +80,8 @@ pub fn sample_disc(radius: f64, rng: &mut BatchRng) -> (f64, f64) {
 
 /// A free path length (mm) in a homogeneous medium with interaction coefficient `mu_per_mm`
 /// (1/mm): by Beer-Lambert the survival probability is `exp(-mu s)`, so inverting the CDF
-/// `1 - exp(-mu s)` gives `s = -ln(u) / mu` with `u` in (0, 1] (finite for every draw).
+/// `1 - exp(-mu s)` gives `s = -ln(u) / mu`; the unit exponential `-ln(u)` is drawn by the
+/// ziggurat ([`BatchRng::exponential`]), the same law without the logarithm.
 ///
 /// A transparent medium (`mu == 0`) never interacts: `f64::INFINITY`.
 #[inline]
@@ -92,7 +93,7 @@ pub fn sample_free_path(mu_per_mm: f64, rng: &mut BatchRng) -> f64 {
     if mu_per_mm == 0.0 {
         return f64::INFINITY;
     }
-    -rng.uniform_open0().ln() / mu_per_mm
+    rng.exponential() / mu_per_mm
 }
 
 #[cfg(test)]

@@ -161,7 +161,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
     let mu = |m_: usize| m.mu_t_per_mm[bins[m_] as usize];
     let mu_h = mu(0);
     let t = if mu_h > 0.0 {
-        -batch.rng[i].uniform_open0().ln() / mu_h
+        batch.rng[i].exponential() / mu_h
     } else {
         f64::INFINITY
     };

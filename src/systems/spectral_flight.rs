@@ -44,7 +44,7 @@ pub fn track(
     let rng = &mut batch.rng[i];
     let mut travelled_mm = 0.0;
     loop {
-        let t = -rng.uniform_open0().ln() / mu_maj;
+        let t = rng.exponential() / mu_maj;
         if travelled_mm + t >= dist_mm {
             batch.pos[i] = p + d * dist_mm;
             batch.fate[i] = Fate::AtInterface;

@@ -143,7 +143,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
             dot(&batch.spectrum[i * nb..(i + 1) * nb], &m.mu_t_per_mm)
         };
         let t = if mu_bar > 0.0 {
-            -batch.rng[i].uniform_open0().ln() / mu_bar
+            batch.rng[i].exponential() / mu_bar
         } else {
             f64::INFINITY
         };
