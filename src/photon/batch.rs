@@ -170,7 +170,11 @@ impl PhotonBatch {
         self.pos[i] = pos;
         self.dir[i] = dir;
         self.weight[i] = weight;
-        self.row_mut(i).fill(0.0);
+        match self.row_mut(i) {
+            // a grey run's one cell: a store, not a call to memset
+            [cell] => *cell = 0.0,
+            row => row.fill(0.0),
+        }
         self.bin[i] = bin;
         self.region[i] = region;
         self.fate[i] = Fate::Propagating;
@@ -225,10 +229,12 @@ impl PhotonBatch {
         i
     }
 
+    #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
         &self.spectrum[i * self.bins..(i + 1) * self.bins]
     }
 
+    #[inline]
     pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
         &mut self.spectrum[i * self.bins..(i + 1) * self.bins]
     }

@@ -156,6 +156,10 @@ impl ExitBatch {
         self.pos.push(pos);
         self.dir.push(dir);
         self.diffuse.push(diffuse);
-        self.power.extend(spectrum.iter().map(|s| s * weight));
+        match spectrum {
+            // a grey run's one cell: a push, not a call to the general extend
+            [s] => self.power.push(s * weight),
+            _ => self.power.extend(spectrum.iter().map(|s| s * weight)),
+        }
     }
 }

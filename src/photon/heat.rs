@@ -67,6 +67,12 @@ impl HeatDeposits {
 /// Record indices of `photon` (each record's photon, below `photons`) sorted by photon, in
 /// record order within a photon: a stable counting sort into `order`.
 pub fn order_by_photon(photon: &[u32], photons: usize, order: &mut Vec<u32>) {
+    if photon.is_sorted() {
+        // the scalar engine's records (one photon at a time): the stable order is theirs
+        order.clear();
+        order.extend(0..photon.len() as u32);
+        return;
+    }
     let mut start = vec![0u32; photons + 1];
     for &p in photon {
         start[p as usize + 1] += 1;

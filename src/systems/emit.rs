@@ -2,6 +2,7 @@
 //! a spectrum; every packet carries (total power) / (packets in the run).
 
 use crate::config::Estimator;
+use crate::constants::HC_W_S_NM;
 use crate::geometry::sampling::{sample_cone, sample_disc, sample_isotropic, sample_lambertian};
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
@@ -52,7 +53,10 @@ pub fn emit_photon(
         None => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
     };
     match scene.run.estimator {
-        Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
+        Estimator::Monochromatic => {
+            batch.row_mut(i)[bin] = 1.0;
+            return book_unit_row(exits, j, bin, weight_w, scene);
+        }
         Estimator::Hero => {
             super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
         }
@@ -67,14 +71,29 @@ pub fn emit_photon(
     }
 }
 
+/// The emission of a monochromatic photon, whose row is the unit vector of `bin`, booked
+/// as the general sums would book it without their loops over the row: its photon rate is
+/// `w lambda_bin / hc` and only its bin of the block's emitted row grows (every other term
+/// of those sums is `+0`, so the bits are the same).
+#[inline(always)]
+fn book_unit_row(exits: &mut ExitBatch, j: usize, bin: usize, weight_w: f64, scene: &Scene) {
+    let ledger = &mut exits.ledgers[j];
+    ledger[LedgerTerm::Emitted] += weight_w;
+    ledger[LedgerTerm::EmittedPhotons] += weight_w * scene.lambda_nm[bin] / HC_W_S_NM;
+    exits.emitted_row_mut(j)[bin] += weight_w;
+}
+
 /// A photon's start: a source by power (its index), a point, a direction, and for the
-/// monochromatic estimator a bin of the source spectrum (else 0).
+/// monochromatic estimator a bin of the source spectrum (else 0). One source, or one bin,
+/// still draws its uniform (the streams do not depend on the scene's shape) but skips
+/// the search.
+#[inline(always)]
 fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usize) {
     let u = rng.uniform();
-    let si = scene
-        .source_cdf
-        .partition_point(|&c| c < u)
-        .min(scene.sources.len() - 1);
+    let si = match scene.sources.len() {
+        1 => 0,
+        n => scene.source_cdf.partition_point(|&c| c < u).min(n - 1),
+    };
     let src = &scene.sources[si];
     let (pos, dir) = match src.shape {
         SourceShape::Rectangle {
@@ -107,9 +126,10 @@ fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usiz
     };
     let bin = if scene.run.estimator == Estimator::Monochromatic {
         let u = rng.uniform();
-        src.spectrum_cdf
-            .partition_point(|&c| c <= u)
-            .min(scene.grid.bins - 1)
+        match scene.grid.bins {
+            1 => 0,
+            n => src.spectrum_cdf.partition_point(|&c| c <= u).min(n - 1),
+        }
     } else {
         0
     };
