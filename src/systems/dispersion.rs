@@ -14,8 +14,10 @@ use crate::spectrum::kernels::find_cumulative;
 use crate::tally::LedgerTerm;
 
 /// The indices (n1, n2) photon `i` meets going from region `from` into region `into`; a
-/// collapse it needs first is made and counted in its `ledger`.
-#[inline]
+/// collapse it needs first is made and counted in its `ledger`. Between media without
+/// dispersion (the common case) this is two loads, inlined into the crossing; the rest is
+/// out of line, so the crossing saves no registers for it.
+#[inline(always)]
 pub fn interface_indices(
     batch: &mut PhotonBatch,
     i: usize,
@@ -28,6 +30,21 @@ pub fn interface_indices(
     if !a.dispersive && !b.dispersive {
         return (a.refractive_index, b.refractive_index);
     }
+    dispersive_indices(batch, i, scene, from, into, ledger)
+}
+
+/// [`interface_indices`] where either side disperses: the bin's indices, after a collapse
+/// where the packet's bins would refract apart.
+#[inline(never)]
+fn dispersive_indices(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    from: u16,
+    into: u16,
+    ledger: &mut BatchLedger,
+) -> (f64, f64) {
+    let (a, b) = (&scene.media[from as usize], &scene.media[into as usize]);
     let (n1, n2) = (&a.index_per_bin, &b.index_per_bin);
     let k = if scene.run.estimator == Estimator::Monochromatic {
         batch.bin[i] as usize

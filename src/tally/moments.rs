@@ -98,8 +98,14 @@ impl BatchTally {
     pub fn add(&mut self, block: usize, power: &[f64]) {
         let start = self.row_start(block);
         let cells = &mut self.rows[start..start + self.bins];
-        for (c, p) in cells.iter_mut().zip(power) {
-            *c += p;
+        match (cells, power) {
+            // a grey run's one cell: one addition, not a zipped loop
+            ([c], [p]) => *c += p,
+            (cells, power) => {
+                for (c, p) in cells.iter_mut().zip(power) {
+                    *c += p;
+                }
+            }
         }
     }
 
