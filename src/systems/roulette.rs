@@ -40,8 +40,10 @@ pub fn roulette(
 }
 
 /// Photon `i` of `batch` has had one more event (collision or boundary): count it, then
-/// apply the bounce limit and the roulette to its weight and set its fate.
-#[inline]
+/// apply the bounce limit and the roulette to its weight and set its fate. Inlined into
+/// its callers (a collision, a crossing): called at every event, its call cost more than
+/// its work.
+#[inline(always)]
 pub fn after_event(batch: &mut PhotonBatch, i: usize, run: &RunSettings, ledger: &mut BatchLedger) {
     batch.events[i] += 1;
     batch.fate[i] = roulette(

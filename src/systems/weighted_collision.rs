@@ -15,7 +15,9 @@ use crate::scene::Scene;
 /// phosphor re-emits in bin k, else 0), w (1 - r) is heat; it scatters with probability
 /// a_k / r, else re-emits. Returns the outcome and the heat (W), re-emission's Stokes and
 /// quantum-yield loss included. Unbiased: the expected weight leaving in each way, w a_k
-/// scattered and w b'_k re-emitted, is the analog game's.
+/// scattered and w b'_k re-emitted, is the analog game's. Inlined into the collision, its
+/// one caller.
+#[inline(always)]
 pub(super) fn weighted_outcome(
     batch: &mut PhotonBatch,
     i: usize,
