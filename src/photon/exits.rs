@@ -44,6 +44,10 @@ pub struct ExitBatch {
     pub order: Vec<u32>,
     /// Where heat was deposited (recorded only for scenes with a heat map).
     pub heat: HeatDeposits,
+    /// Drop the records of faces (`push` keeps only escapes): set by the engines where no
+    /// detector bins face records (`TallyLayout::records_faces`), so that a photon leaving
+    /// a slab makes one record, not two. Off by default; `reset` keeps it.
+    pub drop_faces: bool,
 }
 
 /// Energy bookkeeping of one photon or block (docs/model.md, energy ledger): one value per
@@ -151,6 +155,9 @@ impl ExitBatch {
         weight: f64,
         spectrum: &[f64],
     ) {
+        if self.drop_faces && kind != ExitKind::Escape {
+            return;
+        }
         self.kind.push(kind);
         self.photon.push(photon);
         self.pos.push(pos);

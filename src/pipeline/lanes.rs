@@ -71,6 +71,8 @@ impl<'s> Lanes<'s> {
         let batch_size = run.batch_size as u64;
         let mut staging = ExitBatch::default();
         staging.reset(bins, 0, flights as u64 * batch_size, batch_size);
+        // records are pushed here first: the flights receive only what it keeps
+        staging.drop_faces = !scene.layout.records_faces;
         Self {
             scene,
             width: run.batch_size as usize,

@@ -38,6 +38,7 @@ pub fn trace_batch_scalar(
     let weight_w = scene.total_power_w / run.photons as f64;
     exits.reset(scene.grid.bins, first, count, block_photons(run.batch_size));
     exits.batch_id = batch_id;
+    exits.drop_faces = !scene.layout.records_faces;
     scratch.resize(scene.grid.bins, 0.0);
     // one lane, overwritten by each photon (a hero photon's lanes are pushed afresh)
     let reuse = scene.run.estimator != Estimator::Hero;

@@ -228,6 +228,10 @@ pub struct TallyLayout {
     /// deposit heat.
     #[serde(skip)]
     pub records_heat: bool,
+    /// Whether any detector bins the records of light leaving a body through a face (a
+    /// surface map or spectrum, box faces): without one, tracing keeps no such record.
+    #[serde(skip)]
+    pub records_faces: bool,
 }
 
 impl TallyLayout {
@@ -250,11 +254,20 @@ impl TallyLayout {
         let records_heat = detectors
             .iter()
             .any(|d| matches!(d.spec, DetectorSpec::HeatMap { .. }));
+        let records_faces = detectors.iter().any(|d| {
+            matches!(
+                d.spec,
+                DetectorSpec::SurfaceMap { .. }
+                    | DetectorSpec::SurfaceSpectrum { .. }
+                    | DetectorSpec::BoxFaces { .. }
+            )
+        });
         Self {
             bins,
             detectors,
             blocks: next,
             records_heat,
+            records_faces,
         }
     }
 
