@@ -170,3 +170,33 @@ impl ExitBatch {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dropping_faces_keeps_the_escapes_and_nothing_else() {
+        let face = ExitKind::Face {
+            body: 0,
+            face: Face::Top,
+        };
+        for drop_faces in [false, true] {
+            let mut exits = ExitBatch {
+                drop_faces,
+                ..Default::default()
+            };
+            exits.reset(1, 0, 2, 2);
+            exits.push(face, 0, DVec3::Z, DVec3::Z, false, 0.5, &[1.0]);
+            exits.push(ExitKind::Escape, 0, DVec3::Z, DVec3::Z, false, 0.5, &[1.0]);
+            let kept: &[ExitKind] = if drop_faces {
+                &[ExitKind::Escape]
+            } else {
+                &[face, ExitKind::Escape]
+            };
+            assert_eq!(exits.kind, kept);
+            assert_eq!(exits.power.len(), kept.len());
+            assert!(exits.drop_faces == drop_faces, "reset keeps the setting");
+        }
+    }
+}

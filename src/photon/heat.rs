@@ -88,3 +88,25 @@ pub fn order_by_photon(photon: &[u32], photons: usize, order: &mut Vec<u32>) {
         *slot += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::order_by_photon;
+    use crate::rng::BatchRng;
+
+    #[test]
+    fn the_order_is_the_stable_sort_by_photon_sorted_or_not() {
+        let mut rng = BatchRng::from_seed(41);
+        for sorted in [false, true] {
+            let mut photon: Vec<u32> = (0..500).map(|_| (rng.uniform() * 40.0) as u32).collect();
+            if sorted {
+                photon.sort();
+            }
+            let mut want: Vec<u32> = (0..photon.len() as u32).collect();
+            want.sort_by_key(|&r| photon[r as usize]);
+            let mut order = vec![7; 3];
+            order_by_photon(&photon, 40, &mut order);
+            assert_eq!(order, want, "sorted input: {sorted}");
+        }
+    }
+}

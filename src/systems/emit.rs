@@ -195,6 +195,30 @@ spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
     }
 
     #[test]
+    fn a_unit_row_is_booked_with_the_bits_of_the_general_sums() {
+        // photon rate and emitted row as `photon_rate` and the zipped addition give them
+        let scene = scene_from_toml(SCENE);
+        let nb = scene.grid.bins;
+        let (mut batch, mut exits) = (PhotonBatch::new(nb), ExitBatch::default());
+        exits.reset(nb, 0, 2000, 256);
+        let w = 0.3;
+        emit(&mut batch, &scene, 0..2000, w, &mut exits);
+        let mut emitted = vec![0.0; exits.emitted.len()];
+        for i in 0..batch.len() {
+            let rate = crate::systems::photon_rate(w, batch.row(i), &scene.lambda_nm);
+            let ledger = &exits.ledgers[i];
+            assert_eq!(ledger[LedgerTerm::Emitted].to_bits(), w.to_bits());
+            assert_eq!(ledger[LedgerTerm::EmittedPhotons].to_bits(), rate.to_bits());
+            let b = i / 256;
+            for (e, s) in emitted[b * nb..(b + 1) * nb].iter_mut().zip(batch.row(i)) {
+                *e += w * s;
+            }
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&exits.emitted), bits(&emitted));
+    }
+
+    #[test]
     fn polychromatic_packets_carry_the_source_spectrum() {
         let text = SCENE.replace("monochromatic", "polychromatic");
         let scene = scene_from_toml(&text);

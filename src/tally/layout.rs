@@ -309,6 +309,24 @@ mod tests {
     }
 
     #[test]
+    fn only_face_detectors_ask_for_face_records() {
+        use super::{DetectorSpec, Face, Hemisphere, TallyLayout};
+        let up = DetectorSpec::EscapeHemisphere {
+            hemisphere: Hemisphere::Up,
+        };
+        let layout = |specs: Vec<DetectorSpec>| {
+            let named = specs.into_iter().map(|s| ("d".to_string(), s)).collect();
+            TallyLayout::new(4, named)
+        };
+        assert!(!layout(vec![up.clone()]).records_faces);
+        let face = DetectorSpec::SurfaceSpectrum {
+            body: 0,
+            face: Face::Top,
+        };
+        assert!(layout(vec![up, face]).records_faces);
+    }
+
+    #[test]
     fn side_exits_go_to_the_nearest_side_plane() {
         use super::{box_face_index, Face, BOX_FACES};
         let sides = [-2.0, 2.0, -1.0, 1.0];
