@@ -149,12 +149,9 @@ fn close_block(
     scene: &Scene,
     tally: &mut BatchTally,
 ) {
-    // summed in a local, which stays in registers (the same additions in the same order)
-    let mut ledger = tally.ledger;
     for l in &exits.ledgers[photons.start as usize..photons.end as usize] {
-        ledger += l;
+        tally.ledger += l;
     }
-    tally.ledger = ledger;
     let nb = exits.bins;
     tally.add(BLOCK_EMITTED, &exits.emitted[b * nb..(b + 1) * nb]);
     // figures: power and XYZ of each touched block, added to the figures holding it
