@@ -44,6 +44,10 @@ pub struct ExitBatch {
     pub order: Vec<u32>,
     /// Where heat was deposited (recorded only for scenes with a heat map).
     pub heat: HeatDeposits,
+    /// Drop the records of faces (`push` keeps only escapes): set by the engines where no
+    /// detector bins face records (`TallyLayout::records_faces`), so that a photon leaving
+    /// a slab makes one record, not two. Off by default; `reset` keeps it.
+    pub drop_faces: bool,
 }
 
 /// Energy bookkeeping of one photon or block (docs/model.md, energy ledger): one value per
@@ -151,11 +155,48 @@ impl ExitBatch {
         weight: f64,
         spectrum: &[f64],
     ) {
+        if self.drop_faces && kind != ExitKind::Escape {
+            return;
+        }
         self.kind.push(kind);
         self.photon.push(photon);
         self.pos.push(pos);
         self.dir.push(dir);
         self.diffuse.push(diffuse);
-        self.power.extend(spectrum.iter().map(|s| s * weight));
+        match spectrum {
+            // a grey run's one cell: a push, not a call to the general extend
+            [s] => self.power.push(s * weight),
+            _ => self.power.extend(spectrum.iter().map(|s| s * weight)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dropping_faces_keeps_the_escapes_and_nothing_else() {
+        let face = ExitKind::Face {
+            body: 0,
+            face: Face::Top,
+        };
+        for drop_faces in [false, true] {
+            let mut exits = ExitBatch {
+                drop_faces,
+                ..Default::default()
+            };
+            exits.reset(1, 0, 2, 2);
+            exits.push(face, 0, DVec3::Z, DVec3::Z, false, 0.5, &[1.0]);
+            exits.push(ExitKind::Escape, 0, DVec3::Z, DVec3::Z, false, 0.5, &[1.0]);
+            let kept: &[ExitKind] = if drop_faces {
+                &[ExitKind::Escape]
+            } else {
+                &[face, ExitKind::Escape]
+            };
+            assert_eq!(exits.kind, kept);
+            assert_eq!(exits.power.len(), kept.len());
+            assert!(exits.drop_faces == drop_faces, "reset keeps the setting");
+        }
     }
 }

@@ -67,6 +67,12 @@ impl HeatDeposits {
 /// Record indices of `photon` (each record's photon, below `photons`) sorted by photon, in
 /// record order within a photon: a stable counting sort into `order`.
 pub fn order_by_photon(photon: &[u32], photons: usize, order: &mut Vec<u32>) {
+    if photon.is_sorted() {
+        // the scalar engine's records (one photon at a time): the stable order is theirs
+        order.clear();
+        order.extend(0..photon.len() as u32);
+        return;
+    }
     let mut start = vec![0u32; photons + 1];
     for &p in photon {
         start[p as usize + 1] += 1;
@@ -80,5 +86,27 @@ pub fn order_by_photon(photon: &[u32], photons: usize, order: &mut Vec<u32>) {
         let slot = &mut start[p as usize];
         order[*slot as usize] = r as u32;
         *slot += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::order_by_photon;
+    use crate::rng::BatchRng;
+
+    #[test]
+    fn the_order_is_the_stable_sort_by_photon_sorted_or_not() {
+        let mut rng = BatchRng::from_seed(41);
+        for sorted in [false, true] {
+            let mut photon: Vec<u32> = (0..500).map(|_| (rng.uniform() * 40.0) as u32).collect();
+            if sorted {
+                photon.sort();
+            }
+            let mut want: Vec<u32> = (0..photon.len() as u32).collect();
+            want.sort_by_key(|&r| photon[r as usize]);
+            let mut order = vec![7; 3];
+            order_by_photon(&photon, 40, &mut order);
+            assert_eq!(order, want, "sorted input: {sorted}");
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! a spectrum; every packet carries (total power) / (packets in the run).
 
 use crate::config::Estimator;
+use crate::constants::HC_W_S_NM;
 use crate::geometry::sampling::{sample_cone, sample_disc, sample_isotropic, sample_lambertian};
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
@@ -52,7 +53,10 @@ pub fn emit_photon(
         None => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
     };
     match scene.run.estimator {
-        Estimator::Monochromatic => batch.row_mut(i)[bin] = 1.0,
+        Estimator::Monochromatic => {
+            batch.row_mut(i)[bin] = 1.0;
+            return book_unit_row(exits, j, bin, weight_w, scene);
+        }
         Estimator::Hero => {
             super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
         }
@@ -67,14 +71,29 @@ pub fn emit_photon(
     }
 }
 
+/// The emission of a monochromatic photon, whose row is the unit vector of `bin`, booked
+/// as the general sums would book it without their loops over the row: its photon rate is
+/// `w lambda_bin / hc` and only its bin of the block's emitted row grows (every other term
+/// of those sums is `+0`, so the bits are the same).
+#[inline(always)]
+fn book_unit_row(exits: &mut ExitBatch, j: usize, bin: usize, weight_w: f64, scene: &Scene) {
+    let ledger = &mut exits.ledgers[j];
+    ledger[LedgerTerm::Emitted] += weight_w;
+    ledger[LedgerTerm::EmittedPhotons] += weight_w * scene.lambda_nm[bin] / HC_W_S_NM;
+    exits.emitted_row_mut(j)[bin] += weight_w;
+}
+
 /// A photon's start: a source by power (its index), a point, a direction, and for the
-/// monochromatic estimator a bin of the source spectrum (else 0).
+/// monochromatic estimator a bin of the source spectrum (else 0). One source, or one bin,
+/// still draws its uniform (the streams do not depend on the scene's shape) but skips
+/// the search.
+#[inline(always)]
 fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usize) {
     let u = rng.uniform();
-    let si = scene
-        .source_cdf
-        .partition_point(|&c| c < u)
-        .min(scene.sources.len() - 1);
+    let si = match scene.sources.len() {
+        1 => 0,
+        n => scene.source_cdf.partition_point(|&c| c < u).min(n - 1),
+    };
     let src = &scene.sources[si];
     let (pos, dir) = match src.shape {
         SourceShape::Rectangle {
@@ -107,9 +126,10 @@ fn sample_start(scene: &Scene, rng: &mut BatchRng) -> (usize, DVec3, DVec3, usiz
     };
     let bin = if scene.run.estimator == Estimator::Monochromatic {
         let u = rng.uniform();
-        src.spectrum_cdf
-            .partition_point(|&c| c <= u)
-            .min(scene.grid.bins - 1)
+        match scene.grid.bins {
+            1 => 0,
+            n => src.spectrum_cdf.partition_point(|&c| c <= u).min(n - 1),
+        }
     } else {
         0
     };
@@ -172,6 +192,30 @@ spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
         let r = chi2_test(&obs, &exp, 5.0, 0.01, 1);
         println!("source spectrum bins: p = {:.4}", r.p_value);
         assert!(r.passed, "{}", r.table);
+    }
+
+    #[test]
+    fn a_unit_row_is_booked_with_the_bits_of_the_general_sums() {
+        // photon rate and emitted row as `photon_rate` and the zipped addition give them
+        let scene = scene_from_toml(SCENE);
+        let nb = scene.grid.bins;
+        let (mut batch, mut exits) = (PhotonBatch::new(nb), ExitBatch::default());
+        exits.reset(nb, 0, 2000, 256);
+        let w = 0.3;
+        emit(&mut batch, &scene, 0..2000, w, &mut exits);
+        let mut emitted = vec![0.0; exits.emitted.len()];
+        for i in 0..batch.len() {
+            let rate = crate::systems::photon_rate(w, batch.row(i), &scene.lambda_nm);
+            let ledger = &exits.ledgers[i];
+            assert_eq!(ledger[LedgerTerm::Emitted].to_bits(), w.to_bits());
+            assert_eq!(ledger[LedgerTerm::EmittedPhotons].to_bits(), rate.to_bits());
+            let b = i / 256;
+            for (e, s) in emitted[b * nb..(b + 1) * nb].iter_mut().zip(batch.row(i)) {
+                *e += w * s;
+            }
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&exits.emitted), bits(&emitted));
     }
 
     #[test]

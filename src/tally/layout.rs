@@ -228,6 +228,10 @@ pub struct TallyLayout {
     /// deposit heat.
     #[serde(skip)]
     pub records_heat: bool,
+    /// Whether any detector bins the records of light leaving a body through a face (a
+    /// surface map or spectrum, box faces): without one, tracing keeps no such record.
+    #[serde(skip)]
+    pub records_faces: bool,
 }
 
 impl TallyLayout {
@@ -250,11 +254,20 @@ impl TallyLayout {
         let records_heat = detectors
             .iter()
             .any(|d| matches!(d.spec, DetectorSpec::HeatMap { .. }));
+        let records_faces = detectors.iter().any(|d| {
+            matches!(
+                d.spec,
+                DetectorSpec::SurfaceMap { .. }
+                    | DetectorSpec::SurfaceSpectrum { .. }
+                    | DetectorSpec::BoxFaces { .. }
+            )
+        });
         Self {
             bins,
             detectors,
             blocks: next,
             records_heat,
+            records_faces,
         }
     }
 
@@ -293,6 +306,24 @@ mod tests {
         assert_eq!(g.pixel_of(1.5, 0.6), g.pixels() - 1);
         assert_eq!(g.pixel_of(-9.0, 9.0), 2 * 5);
         assert!((g.pixel_area_mm2() * g.pixels() as f64 - 2.5 * 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn only_face_detectors_ask_for_face_records() {
+        use super::{DetectorSpec, Face, Hemisphere, TallyLayout};
+        let up = DetectorSpec::EscapeHemisphere {
+            hemisphere: Hemisphere::Up,
+        };
+        let layout = |specs: Vec<DetectorSpec>| {
+            let named = specs.into_iter().map(|s| ("d".to_string(), s)).collect();
+            TallyLayout::new(4, named)
+        };
+        assert!(!layout(vec![up.clone()]).records_faces);
+        let face = DetectorSpec::SurfaceSpectrum {
+            body: 0,
+            face: Face::Top,
+        };
+        assert!(layout(vec![up, face]).records_faces);
     }
 
     #[test]
