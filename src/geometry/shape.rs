@@ -188,6 +188,38 @@ impl Shape {
         best
     }
 
+    /// Whether `q` lies inside by a margin that rounding cannot cross: then a ray from inside
+    /// that ends at `q = p + d t` (as `p + d * t` rounds it) has not reached the exit, i.e.
+    /// `t < self.exit(p, d).t` in floating point, and the caller may skip `exit`. The margins
+    /// (1e-9 of the coordinates' scale, squared for the curved side) exceed by ~10^6 the
+    /// rounding of both the end point and the exit distance (a few ulps of the scale); false
+    /// for a non-finite `q`.
+    #[inline(always)]
+    pub fn surely_inside(&self, q: DVec3) -> bool {
+        const MARGIN: f64 = 1e-9;
+        let within = |v: f64, lo: f64, hi: f64| {
+            let m = MARGIN * lo.abs().max(hi.abs());
+            v > lo + m && v < hi - m
+        };
+        match *self {
+            Shape::Box { min, max } => {
+                within(q.z, min.z, max.z) && within(q.x, min.x, max.x) && within(q.y, min.y, max.y)
+            }
+            Shape::Cylinder {
+                cx,
+                cy,
+                radius,
+                z0,
+                z1,
+            } => {
+                let (ox, oy) = (q.x - cx, q.y - cy);
+                let scale = radius + cx.abs() + cy.abs();
+                within(q.z, z0, z1) && ox * ox + oy * oy < radius * radius - MARGIN * scale * scale
+            }
+            Shape::Slab { z0, z1 } => within(q.z, z0, z1),
+        }
+    }
+
     /// Where a ray from outside enters, if it does.
     ///
     /// A slab's answer is inlined; a box's and a cylinder's are calls, so that the
@@ -320,6 +352,60 @@ mod tests {
         assert!(s.entry(DVec3::new(-3.0, 0.0, 0.3), DVec3::X).is_none());
         // a ray leaving the top face does not re-enter
         assert!(s.entry(DVec3::new(0.0, 0.0, 0.255), DVec3::Z).is_none());
+    }
+
+    #[test]
+    fn surely_inside_implies_the_exit_is_further() {
+        // rays from inside every shape (some on a face, some nearly grazing), free paths
+        // around the exit distance: wherever the end point is surely inside, the rounded
+        // exit distance exceeds the path, so `hop` may skip it
+        let shapes = [
+            cyl(),
+            Shape::Cylinder {
+                cx: 40.0,
+                cy: -7.0,
+                radius: 0.3,
+                z0: -2.0,
+                z1: 5.0,
+            },
+            Shape::Box {
+                min: DVec3::new(-1.0, -0.5, 0.0),
+                max: DVec3::new(1.0, 0.5, 0.2),
+            },
+            Shape::Slab { z0: 0.0, z1: 0.2 },
+        ];
+        let mut rng = crate::rng::BatchRng::from_seed(5);
+        let mut u = || rng.uniform();
+        for s in &shapes {
+            let (lo, hi) = s.bounds();
+            // a slab's x and y to a few mm
+            let (lo, hi) = (lo.max(DVec3::splat(-3.0e3)), hi.min(DVec3::splat(3.0e3)));
+            let (mut inside, mut tried) = (0, 0);
+            while tried < 200_000 {
+                let mut p = lo + (hi - lo) * DVec3::new(u(), u(), u());
+                if tried % 7 == 0 {
+                    p.z = if u() < 0.5 { lo.z } else { hi.z };
+                }
+                if !s.contains(p) && tried % 7 != 0 {
+                    continue;
+                }
+                tried += 1;
+                let mut d = DVec3::new(u() - 0.5, u() - 0.5, u() - 0.5);
+                if tried % 5 == 0 {
+                    d.z *= 1e-12;
+                }
+                let d = d.normalize();
+                let exit = s.exit(p, d).t;
+                let t = exit * (1.0 + 1e-6 * (u() - 0.9)) * if tried % 3 == 0 { u() } else { 1.0 };
+                if s.surely_inside(p + d * t) {
+                    inside += 1;
+                    assert!(t < exit, "{s:?}: p {p}, d {d}, t {t} vs exit {exit}");
+                }
+            }
+            assert!(inside > 30_000, "{s:?}: only {inside} inside");
+        }
+        assert!(!cyl().surely_inside(DVec3::new(f64::NAN, 0.0, 0.1)));
+        assert!(!cyl().surely_inside(DVec3::new(0.0, 0.0, f64::INFINITY)));
     }
 
     #[test]

@@ -21,10 +21,16 @@ use crate::tally::LedgerTerm;
 /// collisions without end).
 #[inline]
 pub fn applies(scene: &Scene, m: &Medium, dist_mm: f64) -> bool {
+    may_apply(scene, m) && dist_mm.is_finite()
+}
+
+/// Whether some flight in medium `m` may be tracked spectrally ([`applies`] for a finite
+/// distance): where not, `transport::hop` need not know the boundary's distance first.
+#[inline]
+pub fn may_apply(scene: &Scene, m: &Medium) -> bool {
     scene.run.flight == Flight::SpectralTracking
         && scene.run.estimator == Estimator::Polychromatic
         && !m.grey
-        && dist_mm.is_finite()
 }
 
 /// Track photon `i` in medium `m` towards the boundary `hit` at `dist_mm` (finite), to its

@@ -125,48 +125,109 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
     if scene.run.estimator == Estimator::Hero {
         return super::hero::hop(batch, i, scene, ledger);
     }
-    let nb = batch.bins;
     let mono = scene.run.estimator == Estimator::Monochromatic;
-    {
-        let Some(Flight { p, d, dist, hit, m }) = flight_ahead(batch, i, scene, ledger) else {
-            return;
-        };
-        if super::spectral_flight::applies(scene, m, dist) {
-            return super::spectral_flight::track(batch, i, m, dist, hit, ledger);
+    let region = batch.region[i];
+    if region != WORLD {
+        let m = &scene.media[region as usize];
+        if !m.clear && !super::spectral_flight::may_apply(scene, m) {
+            return hop_in_body(batch, i, scene, region, m, mono, ledger);
         }
-        let mu_bar = if mono {
-            m.mu_t_per_mm[batch.bin[i] as usize]
-        } else if m.grey {
-            // sum_k s_k mu = mu, since the row sums to one
-            m.mu_t_per_mm[0]
-        } else {
-            dot(&batch.spectrum[i * nb..(i + 1) * nb], &m.mu_t_per_mm)
-        };
-        let t = if mu_bar > 0.0 {
-            -batch.rng[i].uniform_open0().ln() / mu_bar
-        } else {
-            f64::INFINITY
-        };
-        let collided = t < dist;
-        if !collided && !dist.is_finite() {
-            // no extinction in the packet's bins and no boundary ahead: it leaves the scene
-            batch.fate[i] = Fate::AtInterface;
-            batch.hit[i] = Hit::Escape;
-            return;
-        }
-        let step = if collided { t } else { dist };
-        batch.pos[i] = p + d * step;
-        if collided {
-            batch.fate[i] = Fate::Collided;
-        } else {
-            batch.fate[i] = Fate::AtInterface;
-            batch.hit[i] = hit;
-        }
-        if mono || m.grey {
-            return;
-        }
-        reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, step, collided, ledger);
     }
+    let Some(Flight { p, d, dist, hit, m }) = flight_ahead(batch, i, scene, ledger) else {
+        return;
+    };
+    if super::spectral_flight::applies(scene, m, dist) {
+        return super::spectral_flight::track(batch, i, m, dist, hit, ledger);
+    }
+    let (t, mu_bar) = free_path(batch, i, m, mono);
+    end_flight(batch, i, (p, d), (dist, hit), (t, mu_bar), m, mono, ledger);
+}
+
+/// `hop` in an extinguishing body: the free path first; a flight that surely ends inside
+/// the body collides without its exit distance (the two divisions and the square root of a
+/// cylinder's), which is searched only when the end point lies near or beyond a face.
+/// Draws and bits as `flight_ahead` then the comparison: the margin of
+/// `Shape::surely_inside` keeps `t < dist` true wherever it skips the search.
+#[inline(always)]
+fn hop_in_body(
+    batch: &mut PhotonBatch,
+    i: usize,
+    scene: &Scene,
+    region: u16,
+    m: &Medium,
+    mono: bool,
+    ledger: &mut BatchLedger,
+) {
+    ledger[LedgerTerm::Segments] += 1.0;
+    let (p, d) = (batch.pos[i], batch.dir[i]);
+    let (t, mu_bar) = free_path(batch, i, m, mono);
+    let end = p + d * t;
+    if scene.bodies[region as usize - 1].shape.surely_inside(end) {
+        batch.pos[i] = end;
+        batch.fate[i] = Fate::Collided;
+        if !(mono || m.grey) {
+            reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, t, true, ledger);
+        }
+        return;
+    }
+    let boundary = next_boundary(scene, region, p, d);
+    end_flight(batch, i, (p, d), boundary, (t, mu_bar), m, mono, ledger);
+}
+
+/// The free path of photon `i` in medium `m` (mm; infinite where the packet's bins have no
+/// extinction) and the extinction it was sampled with, mu_bar (1/mm).
+#[inline(always)]
+fn free_path(batch: &mut PhotonBatch, i: usize, m: &Medium, mono: bool) -> (f64, f64) {
+    let nb = batch.bins;
+    let mu_bar = if mono {
+        m.mu_t_per_mm[batch.bin[i] as usize]
+    } else if m.grey {
+        // sum_k s_k mu = mu, since the row sums to one
+        m.mu_t_per_mm[0]
+    } else {
+        dot(&batch.spectrum[i * nb..(i + 1) * nb], &m.mu_t_per_mm)
+    };
+    let t = if mu_bar > 0.0 {
+        -batch.rng[i].uniform_open0().ln() / mu_bar
+    } else {
+        f64::INFINITY
+    };
+    (t, mu_bar)
+}
+
+/// Photon `i`'s flight from `p` along `d` with free path `t` (sampled with `mu_bar`) towards
+/// the boundary `hit` at `dist`: to a collision or to the boundary, or out of the scene.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn end_flight(
+    batch: &mut PhotonBatch,
+    i: usize,
+    (p, d): (DVec3, DVec3),
+    (dist, hit): (f64, Hit),
+    (t, mu_bar): (f64, f64),
+    m: &Medium,
+    mono: bool,
+    ledger: &mut BatchLedger,
+) {
+    let collided = t < dist;
+    if !collided && !dist.is_finite() {
+        // no extinction in the packet's bins and no boundary ahead: it leaves the scene
+        batch.fate[i] = Fate::AtInterface;
+        batch.hit[i] = Hit::Escape;
+        return;
+    }
+    let step = if collided { t } else { dist };
+    batch.pos[i] = p + d * step;
+    if collided {
+        batch.fate[i] = Fate::Collided;
+    } else {
+        batch.fate[i] = Fate::AtInterface;
+        batch.hit[i] = hit;
+    }
+    if mono || m.grey {
+        return;
+    }
+    reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, step, collided, ledger);
 }
 
 /// Polychromatic packet `i` after a flight of `step` mm sampled with `mu_bar`: every bin is
