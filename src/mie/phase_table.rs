@@ -222,6 +222,13 @@ impl PhaseTableSet {
     /// inverse of [`Self::cdf`].
     #[inline]
     pub fn sample_located(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
+        self.sample_cell(k, u)
+    }
+
+    /// [`Self::sample_located`], always inlined: the monochromatic scatter
+    /// ([`Self::sample_cos`]) waits on this cosine, and a call returns it through memory.
+    #[inline(always)]
+    fn sample_cell(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
         let f = &self.nodes[k * n..(k + 1) * n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
@@ -262,10 +269,11 @@ impl PhaseTableSet {
         let _ = node;
     }
 
-    /// A scattering cosine of bin `k` for a uniform `u` in [0, 1).
-    #[inline]
+    /// A scattering cosine of bin `k` for a uniform `u` in [0, 1): always inlined (the
+    /// monochromatic scatter's).
+    #[inline(always)]
     pub fn sample_cos(&self, k: usize, u: f64) -> f64 {
-        self.sample_located(k, u).0
+        self.sample_cell(k, u).0
     }
 }
 
