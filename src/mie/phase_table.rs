@@ -230,7 +230,8 @@ impl PhaseTableSet {
     #[inline(always)]
     fn sample_cell(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
-        let f = &self.nodes[k * n..(k + 1) * n];
+        // of length n, like the cosines: the reads at j and j + 1 <= n - 1 need no checks
+        let f = &self.nodes[k * n..][..n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
         // searched between the guide entries that bracket u
         let (a, b) = self.guide_bracket(k, u);
@@ -243,12 +244,11 @@ impl PhaseTableSet {
     /// bracket `u` (what [`Self::sample_located`] searches and [`Self::prefetch`] warms).
     #[inline]
     fn guide_bracket(&self, k: usize, u: f64) -> (usize, usize) {
-        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
-        let base = k * (GUIDE + 1);
-        (
-            self.guide[base + g] as usize,
-            self.guide[base + g + 1] as usize,
-        )
+        // the same entry as `as usize` then `min`, but a signed conversion: x86 has one,
+        // where an unsigned one takes a dozen instructions (u * GUIDE is exact)
+        let g = ((u * GUIDE as f64) as i64).clamp(0, GUIDE as i64 - 1) as usize;
+        let row = &self.guide[k * (GUIDE + 1)..][..GUIDE + 1];
+        (row[g] as usize, row[g + 1] as usize)
     }
 
     /// Asks the cache for the nodes [`Self::sample_located`] will read for bin `k` and the
