@@ -52,11 +52,14 @@ pub fn collide_into(
     scratch: &mut [f64],
 ) {
     let tag = batch.photon[i];
+    if !scene.layout.records_heat {
+        collide(batch, i, scene, &mut exits.ledgers[tag as usize], scratch);
+        return;
+    }
     // a collision moves nothing: the point before is the point of the deposit
     let (pos, region) = (batch.pos[i], batch.region[i]);
-    // one call site, so that `collide` is inlined here
     let heat_w = collide(batch, i, scene, &mut exits.ledgers[tag as usize], scratch);
-    if scene.layout.records_heat && heat_w != 0.0 {
+    if heat_w != 0.0 {
         exits.heat.push(tag, pos, region, heat_w);
     }
 }
@@ -111,8 +114,6 @@ pub fn collide(
 
 /// Monochromatic estimator: scatter with the bin's scattering albedo, fluoresce with its
 /// phosphor albedo (where the phosphor re-emits), else be absorbed; with the heat (W).
-/// Always inlined: it runs at every collision, and a call spills the photon's state.
-#[inline(always)]
 fn analog_outcome(
     batch: &mut PhotonBatch,
     i: usize,
