@@ -222,8 +222,16 @@ impl PhaseTableSet {
     /// inverse of [`Self::cdf`].
     #[inline]
     pub fn sample_located(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
+        self.sample_cell(k, u)
+    }
+
+    /// [`Self::sample_located`], always inlined: the monochromatic scatter
+    /// ([`Self::sample_cos`]) waits on this cosine, and a call returns it through memory.
+    #[inline(always)]
+    fn sample_cell(&self, k: usize, u: f64) -> (f64, (usize, f64)) {
         let n = self.cos.len();
-        let f = &self.nodes[k * n..(k + 1) * n];
+        // of length n, like the cosines: the reads at j and j + 1 <= n - 1 need no checks
+        let f = &self.nodes[k * n..][..n];
         // the cell with f[j] <= u < f[j + 1] (cells of zero probability are never chosen),
         // searched between the guide entries that bracket u
         let (a, b) = self.guide_bracket(k, u);
@@ -236,12 +244,11 @@ impl PhaseTableSet {
     /// bracket `u` (what [`Self::sample_located`] searches and [`Self::prefetch`] warms).
     #[inline]
     fn guide_bracket(&self, k: usize, u: f64) -> (usize, usize) {
-        let g = ((u * GUIDE as f64) as usize).min(GUIDE - 1);
-        let base = k * (GUIDE + 1);
-        (
-            self.guide[base + g] as usize,
-            self.guide[base + g + 1] as usize,
-        )
+        // the same entry as `as usize` then `min`, but a signed conversion: x86 has one,
+        // where an unsigned one takes a dozen instructions (u * GUIDE is exact)
+        let g = ((u * GUIDE as f64) as i64).clamp(0, GUIDE as i64 - 1) as usize;
+        let row = &self.guide[k * (GUIDE + 1)..][..GUIDE + 1];
+        (row[g] as usize, row[g + 1] as usize)
     }
 
     /// Asks the cache for the nodes [`Self::sample_located`] will read for bin `k` and the
@@ -262,10 +269,11 @@ impl PhaseTableSet {
         let _ = node;
     }
 
-    /// A scattering cosine of bin `k` for a uniform `u` in [0, 1).
-    #[inline]
+    /// A scattering cosine of bin `k` for a uniform `u` in [0, 1): always inlined (the
+    /// monochromatic scatter's).
+    #[inline(always)]
     pub fn sample_cos(&self, k: usize, u: f64) -> f64 {
-        self.sample_located(k, u).0
+        self.sample_cell(k, u).0
     }
 }
 
