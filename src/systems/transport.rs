@@ -119,8 +119,9 @@ fn flight_ahead<'s>(
     Some(Flight { p, d, dist, hit, m })
 }
 
-/// One free flight of photon `i` (MCML's hop), booked in its `ledger`.
-#[inline]
+/// One free flight of photon `i` (MCML's hop), booked in its `ledger`. Always inlined: a
+/// call per flight cost the slab about 100 instructions per photon.
+#[inline(always)]
 pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchLedger) {
     if scene.run.estimator == Estimator::Hero {
         return super::hero::hop(batch, i, scene, ledger);
