@@ -92,6 +92,21 @@ impl ExitBatch {
     /// Empty, ready for `photons` photons from index `first_photon` of the run in blocks of
     /// `block_photons`.
     pub fn reset(&mut self, bins: usize, first_photon: u64, photons: u64, block_photons: u64) {
+        self.reset_but_ledgers(bins, first_photon, photons, block_photons);
+        self.ledgers
+            .resize(photons as usize, BatchLedger::default());
+    }
+
+    /// As `reset`, but the ledgers are left empty: for a batch whose ledgers are kept
+    /// elsewhere while it is traced (the streaming lanes' staging) and appended when it is
+    /// done, so that they are not cleared only to be overwritten.
+    pub fn reset_but_ledgers(
+        &mut self,
+        bins: usize,
+        first_photon: u64,
+        photons: u64,
+        block_photons: u64,
+    ) {
         assert!(block_photons > 0, "a statistical block holds photons");
         self.bins = bins;
         self.first_photon = first_photon;
@@ -108,8 +123,6 @@ impl ExitBatch {
         self.emitted.clear();
         self.emitted.resize(self.blocks() * bins, 0.0);
         self.ledgers.clear();
-        self.ledgers
-            .resize(photons as usize, BatchLedger::default());
     }
 
     /// Statistical blocks in the batch.

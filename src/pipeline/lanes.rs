@@ -3,7 +3,8 @@
 //! works on a full array instead of a batch's long multiple-scattering tail.
 //!
 //! Photons of several batches share the lanes. Each batch in flight owns a ring slot `r`;
-//! its photon `j` is lane-tagged `r * batch_size + j`, which indexes the shared staging
+//! its photon `j` is lane-tagged `r * 2^k + j` (2^k the batch size rounded up to a power of
+//! two, so that a tag splits by a shift and a mask), which indexes the shared staging
 //! ledgers and tags its exit records. After every step the new records move to their batch's
 //! own `ExitBatch` (in event order per photon); when a batch's last photon dies its ledgers
 //! follow and the batch is handed on, holding exactly what tracing it alone gives: photon g draws only from stream f(seed, g) and every per-photon sum is
@@ -12,9 +13,10 @@
 use super::counters::StageCounters;
 use super::trace::{count, step as wavefront_step};
 use crate::config::Estimator;
+use crate::photon::exits::BatchLedger;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
-use crate::systems::emit::{emit, emit_photon};
+use crate::systems::emit::emit_photon_staged;
 use crate::tally::moments::block_photons;
 use std::time::Instant;
 
@@ -45,6 +47,8 @@ pub struct Lanes<'s> {
     scene: &'s Scene,
     width: usize,
     batch_size: u64,
+    /// A tag's ring slot is `tag >> shift`, its photon in the batch `tag & (2^shift - 1)`.
+    shift: u32,
     weight_w: f64,
     lanes: PhotonBatch,
     /// Ledgers (by tag) and exit records (tagged) of every batch in flight.
@@ -54,6 +58,8 @@ pub struct Lanes<'s> {
     emitting: Option<usize>,
     /// Newly emitted photons on their way into the lanes.
     fresh: PhotonBatch,
+    /// The dead lanes, ascending: those the last step killed (found as it counts them) and
+    /// those no photon has refilled yet.
     holes: Vec<usize>,
     scratch: Vec<f64>,
     live: usize,
@@ -69,14 +75,18 @@ impl<'s> Lanes<'s> {
         let bins = scene.grid.bins;
         let run = &scene.run;
         let batch_size = run.batch_size as u64;
+        let shift = batch_size.next_power_of_two().trailing_zeros();
+        let tags = (flights as u64) << shift;
+        assert!(tags < RETIRED as u64, "lane tags fit below RETIRED");
         let mut staging = ExitBatch::default();
-        staging.reset(bins, 0, flights as u64 * batch_size, batch_size);
+        staging.reset(bins, 0, tags, batch_size);
         // records are pushed here first: the flights receive only what it keeps
         staging.drop_faces = !scene.layout.records_faces;
         Self {
             scene,
             width: run.batch_size as usize,
             batch_size,
+            shift,
             weight_w: scene.total_power_w / run.photons as f64,
             lanes: PhotonBatch::new(bins),
             staging,
@@ -103,9 +113,6 @@ impl<'s> Lanes<'s> {
         spare: &mut dyn FnMut() -> ExitBatch,
         counters: &mut StageCounters,
     ) {
-        self.holes.clear();
-        self.holes
-            .extend((0..self.lanes.len()).filter(|&i| self.lanes.fate[i] == Fate::Dead));
         let room = self.holes.len() + (self.width - self.lanes.len());
         // hero lanes are pushed, never overwritten: those photons go through `fresh`
         let in_place = self.scene.run.estimator != Estimator::Hero;
@@ -118,26 +125,34 @@ impl<'s> Lanes<'s> {
             };
             let f = self.flights[r].as_mut().expect("emitting slot in flight");
             let n = ((room - emitted) as u64).min(f.end - f.next);
-            let tag0 = r * self.batch_size as usize;
-            if in_place {
-                for (k, g) in (emitted..).zip(f.next..f.next + n) {
+            let (scene, w) = (self.scene, self.weight_w);
+            let tag0 = (r as u32) << self.shift;
+            for (k, g) in (emitted..).zip(f.next..f.next + n) {
+                let tag = tag0 | (g - f.exits.first_photon) as u32;
+                let ledgers = &mut self.staging.ledgers;
+                if in_place {
                     let lane = self.holes.get(k).copied();
-                    let (scene, w) = (self.scene, self.weight_w);
-                    emit_photon(&mut self.lanes, lane, scene, g, w, &mut f.exits);
-                    let i = lane.unwrap_or(self.lanes.len() - 1);
-                    stage(&mut self.lanes.photon[i], tag0, &f.exits, &mut self.staging);
-                }
-            } else {
-                let from = self.fresh.len();
-                emit(
-                    &mut self.fresh,
-                    self.scene,
-                    f.next..f.next + n,
-                    self.weight_w,
-                    &mut f.exits,
-                );
-                for photon in &mut self.fresh.photon[from..] {
-                    stage(photon, tag0, &f.exits, &mut self.staging);
+                    emit_photon_staged(
+                        &mut self.lanes,
+                        lane,
+                        scene,
+                        g,
+                        w,
+                        &mut f.exits,
+                        ledgers,
+                        tag,
+                    );
+                } else {
+                    emit_photon_staged(
+                        &mut self.fresh,
+                        None,
+                        scene,
+                        g,
+                        w,
+                        &mut f.exits,
+                        ledgers,
+                        tag,
+                    );
                 }
             }
             emitted += n as usize;
@@ -148,10 +163,13 @@ impl<'s> Lanes<'s> {
         let t = Instant::now();
         self.place_fresh();
         self.live += emitted - self.fresh.len();
+        let filled = emitted.min(self.holes.len());
+        self.holes.drain(..filled);
         // after the run's last emission the lanes drain: compact as a lone batch would
         let dead = self.lanes.len() - self.live;
         if 4 * dead > self.lanes.len() {
             self.lanes.compact();
+            self.holes.clear();
         }
         counters.lanes.record(t, emitted);
     }
@@ -175,7 +193,8 @@ impl<'s> Lanes<'s> {
         let first = b * self.batch_size;
         let photons = run.photons.saturating_sub(first).min(self.batch_size);
         let mut exits = spare();
-        exits.reset(
+        // its ledgers are staged until it retires
+        exits.reset_but_ledgers(
             self.scene.grid.bins,
             first,
             photons,
@@ -220,40 +239,44 @@ impl<'s> Lanes<'s> {
         );
         let t = Instant::now();
         self.distribute_records();
-        let bs = self.batch_size as usize;
-        for i in 0..self.lanes.len() {
-            if self.lanes.fate[i] == Fate::Dead && self.lanes.photon[i] != RETIRED {
-                let r = self.lanes.photon[i] as usize / bs;
-                self.flights[r]
-                    .as_mut()
-                    .expect("photon's batch in flight")
-                    .live -= 1;
-                self.lanes.photon[i] = RETIRED;
-                self.live -= 1;
-            }
-        }
+        self.collect_dead();
         debug_assert_eq!(self.live, self.lanes.len() - count(&self.lanes, Fate::Dead));
         counters.lanes.record(t, 0);
     }
 
+    /// Count every photon the last step killed against its batch, retag its lane `RETIRED`
+    /// and add the lane to the holes, kept ascending: the one pass over the lanes between
+    /// a step and the refill.
+    fn collect_dead(&mut self) {
+        let had = self.holes.len();
+        let lanes = &mut self.lanes;
+        for i in 0..lanes.len() {
+            if lanes.fate[i] == Fate::Dead && lanes.photon[i] != RETIRED {
+                let f = self.flights[(lanes.photon[i] >> self.shift) as usize].as_mut();
+                f.expect("photon's batch in flight").live -= 1;
+                lanes.photon[i] = RETIRED;
+                self.holes.push(i);
+            }
+        }
+        self.live -= self.holes.len() - had;
+        if had > 0 && self.holes.len() > had {
+            // unfilled holes from before and the step's: rare (the ring full, or the run's end)
+            self.holes.sort_unstable();
+        }
+    }
+
     /// Hand every batch whose photons are all dead to `done`, its records ordered by photon.
     pub fn retire(&mut self, counters: &mut StageCounters, done: &mut dyn FnMut(ExitBatch)) {
-        let bs = self.batch_size as usize;
         for r in 0..self.flights.len() {
             if !self.flights[r].as_ref().is_some_and(Flight::finished) {
                 continue;
             }
             let t = Instant::now();
             let mut f = self.flights[r].take().expect("finished slot in flight");
-            let tags = r * bs..r * bs + f.exits.photons as usize;
-            for (mine, staged) in f
-                .exits
-                .ledgers
-                .iter_mut()
-                .zip(&mut self.staging.ledgers[tags])
-            {
-                *mine = std::mem::take(staged);
-            }
+            // emission overwrites a staged ledger whole: the slot needs no clearing
+            let tag0 = r << self.shift;
+            let tags = tag0..tag0 + f.exits.photons as usize;
+            copy_ledgers(&mut f.exits.ledgers, &self.staging.ledgers[tags]);
             f.exits.order_by_photon();
             if self.emitting == Some(r) {
                 self.emitting = None;
@@ -266,16 +289,16 @@ impl<'s> Lanes<'s> {
     /// Move the records and heat deposits the last step staged into their batches
     /// (untagged), each once, in event order.
     fn distribute_records(&mut self) {
-        let (nb, bs) = (self.staging.bins, self.batch_size as usize);
+        let (nb, shift, mask) = (self.staging.bins, self.shift, (1u32 << self.shift) - 1);
         let s = &mut self.staging;
         for i in 0..s.len() {
-            let tag = s.photon[i] as usize;
-            let r = tag / bs;
-            let f = self.flights[r].as_mut().expect("record's batch in flight");
+            let tag = s.photon[i];
+            let f = self.flights[(tag >> shift) as usize].as_mut();
+            let f = f.expect("record's batch in flight");
             // weight 1: the staged power is already weighted, and x * 1.0 == x
             f.exits.push(
                 s.kind[i],
-                (tag - r * bs) as u32,
+                tag & mask,
                 s.pos[i],
                 s.dir[i],
                 s.diffuse[i],
@@ -290,29 +313,31 @@ impl<'s> Lanes<'s> {
         s.diffuse.clear();
         s.power.clear();
         for d in &s.heat.records {
-            let tag = d.photon as usize;
-            let r = tag / bs;
-            let f = self.flights[r].as_mut().expect("deposit's batch in flight");
+            let f = self.flights[(d.photon >> shift) as usize].as_mut();
+            let f = f.expect("deposit's batch in flight");
             let mut mine = *d;
-            mine.photon = (tag - r * bs) as u32;
+            mine.photon = d.photon & mask;
             f.exits.heat.records.push(mine);
         }
         s.heat.clear();
     }
 }
 
-/// A photon just emitted as `photon` (its index in its batch, whose exits are `exits`, in
-/// ring slot `tag0 / batch_size`): its emission ledger staged and `photon` made its tag.
-fn stage(photon: &mut u32, tag0: usize, exits: &ExitBatch, staging: &mut ExitBatch) {
-    let j = *photon as usize;
-    staging.ledgers[tag0 + j] = exits.ledgers[j];
-    *photon = (tag0 + j) as u32;
+/// Append `staged` to `ledgers` in runs of 16 (2.7 kB): a copy of a whole batch's ledgers
+/// (168 kB) goes to libc's `rep movsb`, no faster on the CPU, and callgrind counts it by
+/// the byte.
+fn copy_ledgers(ledgers: &mut Vec<BatchLedger>, staged: &[BatchLedger]) {
+    ledgers.reserve(staged.len());
+    for run in staged.chunks(16) {
+        ledgers.extend_from_slice(run);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::pipeline::trace::trace_batch;
+    use crate::systems::emit::emit;
     use std::path::Path;
 
     /// Batch `b` traced alone, as the scalar-order reference.

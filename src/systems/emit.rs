@@ -4,6 +4,7 @@
 use crate::config::Estimator;
 use crate::constants::HC_W_S_NM;
 use crate::geometry::sampling::{sample_cone, sample_disc, sample_isotropic, sample_lambertian};
+use crate::photon::exits::BatchLedger;
 use crate::photon::{ExitBatch, PhotonBatch};
 use crate::rng::BatchRng;
 use crate::scene::{CollimatedArea, Scene, SourceShape};
@@ -36,8 +37,43 @@ pub fn emit_photon(
     weight_w: f64,
     exits: &mut ExitBatch,
 ) {
+    emit_one(batch, lane, scene, g, weight_w, exits, None);
+}
+
+/// As `emit_photon`, for the streaming lanes: the photon is tagged `tag` (its column of
+/// `batch.photon`) and its ledger is written whole to `ledgers[tag]` (the staging ledgers,
+/// which need no clearing), not added to `exits`' own; the block's emitted spectrum still
+/// goes to `exits`. The ledger's bits are those `emit_photon` gives a cleared one.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn emit_photon_staged(
+    batch: &mut PhotonBatch,
+    lane: Option<usize>,
+    scene: &Scene,
+    g: u64,
+    weight_w: f64,
+    exits: &mut ExitBatch,
+    ledgers: &mut [BatchLedger],
+    tag: u32,
+) {
+    emit_one(batch, lane, scene, g, weight_w, exits, Some((ledgers, tag)));
+}
+
+/// The one emission: `staged` names the staging ledgers and the photon's tag there, or none
+/// for the photon's row of `exits.ledgers`, added to.
+#[inline(always)]
+fn emit_one(
+    batch: &mut PhotonBatch,
+    lane: Option<usize>,
+    scene: &Scene,
+    g: u64,
+    weight_w: f64,
+    exits: &mut ExitBatch,
+    staged: Option<(&mut [BatchLedger], u32)>,
+) {
     let nb = scene.grid.bins;
     let j = (g - exits.first_photon) as usize;
+    let tag = staged.as_ref().map_or(j as u32, |s| s.1);
     let mut rng = BatchRng::for_photon(scene.run.seed, g);
     let (si, pos, dir, bin) = sample_start(scene, &mut rng);
     let src = &scene.sources[si];
@@ -47,15 +83,26 @@ pub fn emit_photon(
     );
     let i = match lane {
         Some(i) => {
-            batch.overwrite(i, pos, dir, weight_w, bin as u16, src.region, j as u32, rng);
+            batch.overwrite(i, pos, dir, weight_w, bin as u16, src.region, tag, rng);
             i
         }
-        None => batch.push(pos, dir, weight_w, bin as u16, src.region, j as u32, rng),
+        None => batch.push(pos, dir, weight_w, bin as u16, src.region, tag, rng),
+    };
+    let ledger = match staged {
+        Some((ledgers, tag)) => {
+            // a cleared ledger, then the sums below: 0 + x has the bits of x's sum
+            let l = &mut ledgers[tag as usize];
+            *l = BatchLedger::default();
+            l
+        }
+        None => &mut exits.ledgers[j],
     };
     match scene.run.estimator {
         Estimator::Monochromatic => {
             batch.row_mut(i)[bin] = 1.0;
-            return book_unit_row(exits, j, bin, weight_w, scene);
+            book_unit_row(ledger, bin, weight_w, scene);
+            exits.emitted_row_mut(j)[bin] += weight_w;
+            return;
         }
         Estimator::Hero => {
             super::hero::start_lanes(batch, i, &src.spectrum_cdf, scene.run.hero_lanes)
@@ -63,7 +110,6 @@ pub fn emit_photon(
         Estimator::Polychromatic => batch.row_mut(i).copy_from_slice(&src.spectrum),
     }
     let row = &batch.spectrum[i * nb..(i + 1) * nb];
-    let ledger = &mut exits.ledgers[j];
     ledger[LedgerTerm::Emitted] += weight_w;
     ledger[LedgerTerm::EmittedPhotons] += super::photon_rate(weight_w, row, &scene.lambda_nm);
     for (e, s) in exits.emitted_row_mut(j).iter_mut().zip(row) {
@@ -71,16 +117,14 @@ pub fn emit_photon(
     }
 }
 
-/// The emission of a monochromatic photon, whose row is the unit vector of `bin`, booked
-/// as the general sums would book it without their loops over the row: its photon rate is
-/// `w lambda_bin / hc` and only its bin of the block's emitted row grows (every other term
-/// of those sums is `+0`, so the bits are the same).
+/// The ledger of a monochromatic photon's emission, whose row is the unit vector of `bin`,
+/// booked as the general sums would book it without their loops over the row: its photon
+/// rate is `w lambda_bin / hc`, and the caller adds `w` to the bin of the block's emitted
+/// row alone (every other term of those sums is `+0`, so the bits are the same).
 #[inline(always)]
-fn book_unit_row(exits: &mut ExitBatch, j: usize, bin: usize, weight_w: f64, scene: &Scene) {
-    let ledger = &mut exits.ledgers[j];
+fn book_unit_row(ledger: &mut BatchLedger, bin: usize, weight_w: f64, scene: &Scene) {
     ledger[LedgerTerm::Emitted] += weight_w;
     ledger[LedgerTerm::EmittedPhotons] += weight_w * scene.lambda_nm[bin] / HC_W_S_NM;
-    exits.emitted_row_mut(j)[bin] += weight_w;
 }
 
 /// A photon's start: a source by power (its index), a point, a direction, and for the
