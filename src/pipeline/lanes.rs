@@ -3,8 +3,7 @@
 //! works on a full array instead of a batch's long multiple-scattering tail.
 //!
 //! Photons of several batches share the lanes. Each batch in flight owns a ring slot `r`;
-//! its photon `j` is lane-tagged `r * 2^k + j` (2^k the batch size rounded up to a power of
-//! two, so that a tag splits by a shift and a mask), which indexes the shared staging
+//! its photon `j` is lane-tagged `r * batch_size + j`, which indexes the shared staging
 //! ledgers and tags its exit records. After every step the new records move to their batch's
 //! own `ExitBatch` (in event order per photon); when a batch's last photon dies its ledgers
 //! follow and the batch is handed on, holding exactly what tracing it alone gives: photon g draws only from stream f(seed, g) and every per-photon sum is
@@ -47,8 +46,6 @@ pub struct Lanes<'s> {
     scene: &'s Scene,
     width: usize,
     batch_size: u64,
-    /// A tag's ring slot is `tag >> shift`, its photon in the batch `tag & (2^shift - 1)`.
-    shift: u32,
     weight_w: f64,
     lanes: PhotonBatch,
     /// Ledgers (by tag) and exit records (tagged) of every batch in flight.
@@ -75,8 +72,7 @@ impl<'s> Lanes<'s> {
         let bins = scene.grid.bins;
         let run = &scene.run;
         let batch_size = run.batch_size as u64;
-        let shift = batch_size.next_power_of_two().trailing_zeros();
-        let tags = (flights as u64) << shift;
+        let tags = flights as u64 * batch_size;
         assert!(tags < RETIRED as u64, "lane tags fit below RETIRED");
         let mut staging = ExitBatch::default();
         staging.reset(bins, 0, tags, batch_size);
@@ -86,7 +82,6 @@ impl<'s> Lanes<'s> {
             scene,
             width: run.batch_size as usize,
             batch_size,
-            shift,
             weight_w: scene.total_power_w / run.photons as f64,
             lanes: PhotonBatch::new(bins),
             staging,
@@ -126,33 +121,15 @@ impl<'s> Lanes<'s> {
             let f = self.flights[r].as_mut().expect("emitting slot in flight");
             let n = ((room - emitted) as u64).min(f.end - f.next);
             let (scene, w) = (self.scene, self.weight_w);
-            let tag0 = (r as u32) << self.shift;
+            let tag0 = r * self.batch_size as usize;
             for (k, g) in (emitted..).zip(f.next..f.next + n) {
-                let tag = tag0 | (g - f.exits.first_photon) as u32;
-                let ledgers = &mut self.staging.ledgers;
+                let tag = (tag0 + (g - f.exits.first_photon) as usize) as u32;
+                let (exits, ledgers) = (&mut f.exits, &mut self.staging.ledgers);
                 if in_place {
                     let lane = self.holes.get(k).copied();
-                    emit_photon_staged(
-                        &mut self.lanes,
-                        lane,
-                        scene,
-                        g,
-                        w,
-                        &mut f.exits,
-                        ledgers,
-                        tag,
-                    );
+                    emit_photon_staged(&mut self.lanes, lane, scene, g, w, exits, ledgers, tag);
                 } else {
-                    emit_photon_staged(
-                        &mut self.fresh,
-                        None,
-                        scene,
-                        g,
-                        w,
-                        &mut f.exits,
-                        ledgers,
-                        tag,
-                    );
+                    emit_photon_staged(&mut self.fresh, None, scene, g, w, exits, ledgers, tag);
                 }
             }
             emitted += n as usize;
@@ -252,7 +229,8 @@ impl<'s> Lanes<'s> {
         let lanes = &mut self.lanes;
         for i in 0..lanes.len() {
             if lanes.fate[i] == Fate::Dead && lanes.photon[i] != RETIRED {
-                let f = self.flights[(lanes.photon[i] >> self.shift) as usize].as_mut();
+                let r = lanes.photon[i] as usize / self.batch_size as usize;
+                let f = self.flights[r].as_mut();
                 f.expect("photon's batch in flight").live -= 1;
                 lanes.photon[i] = RETIRED;
                 self.holes.push(i);
@@ -274,7 +252,7 @@ impl<'s> Lanes<'s> {
             let t = Instant::now();
             let mut f = self.flights[r].take().expect("finished slot in flight");
             // emission overwrites a staged ledger whole: the slot needs no clearing
-            let tag0 = r << self.shift;
+            let tag0 = r * self.batch_size as usize;
             let tags = tag0..tag0 + f.exits.photons as usize;
             copy_ledgers(&mut f.exits.ledgers, &self.staging.ledgers[tags]);
             f.exits.order_by_photon();
@@ -289,16 +267,16 @@ impl<'s> Lanes<'s> {
     /// Move the records and heat deposits the last step staged into their batches
     /// (untagged), each once, in event order.
     fn distribute_records(&mut self) {
-        let (nb, shift, mask) = (self.staging.bins, self.shift, (1u32 << self.shift) - 1);
+        let (nb, bs) = (self.staging.bins, self.batch_size as usize);
         let s = &mut self.staging;
         for i in 0..s.len() {
-            let tag = s.photon[i];
-            let f = self.flights[(tag >> shift) as usize].as_mut();
-            let f = f.expect("record's batch in flight");
+            let tag = s.photon[i] as usize;
+            let r = tag / bs;
+            let f = self.flights[r].as_mut().expect("record's batch in flight");
             // weight 1: the staged power is already weighted, and x * 1.0 == x
             f.exits.push(
                 s.kind[i],
-                tag & mask,
+                (tag - r * bs) as u32,
                 s.pos[i],
                 s.dir[i],
                 s.diffuse[i],
@@ -313,10 +291,11 @@ impl<'s> Lanes<'s> {
         s.diffuse.clear();
         s.power.clear();
         for d in &s.heat.records {
-            let f = self.flights[(d.photon >> shift) as usize].as_mut();
-            let f = f.expect("deposit's batch in flight");
+            let tag = d.photon as usize;
+            let r = tag / bs;
+            let f = self.flights[r].as_mut().expect("deposit's batch in flight");
             let mut mine = *d;
-            mine.photon = d.photon & mask;
+            mine.photon = (tag - r * bs) as u32;
             f.exits.heat.records.push(mine);
         }
         s.heat.clear();
