@@ -239,6 +239,41 @@ spectrum = { gaussian = { peak_nm = 455.0, fwhm_nm = 22.0 } }
     }
 
     #[test]
+    fn a_staged_emission_is_the_emission_with_its_ledger_elsewhere() {
+        // the staged ledger, written over a stale one, has the bits of a cleared ledger's
+        // sums; the photon differs only in its tag; the emitted rows are the same
+        for est in ["monochromatic", "polychromatic"] {
+            let scene = scene_from_toml(&SCENE.replace("monochromatic", est));
+            let nb = scene.grid.bins;
+            let (mut a, mut b) = (PhotonBatch::new(nb), PhotonBatch::new(nb));
+            let (mut ea, mut eb) = (ExitBatch::default(), ExitBatch::default());
+            ea.reset(nb, 5000, 600, 256);
+            eb.reset_but_ledgers(nb, 5000, 600, 256);
+            let mut stale = BatchLedger::default();
+            stale[LedgerTerm::Emitted] = 7.0;
+            let mut staged = vec![stale; 2000];
+            for g in 5000..5600 {
+                emit_photon(&mut a, None, &scene, g, 0.3, &mut ea);
+                let tag = (g - 5000) as u32 + 1024;
+                emit_photon_staged(&mut b, None, &scene, g, 0.3, &mut eb, &mut staged, tag);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for j in 0..600 {
+                let (want, got) = (ea.ledgers[j].values(), staged[j + 1024].values());
+                assert_eq!(bits(want), bits(got), "{est} photon {j}");
+                assert_eq!((a.photon[j], b.photon[j]), (j as u32, j as u32 + 1024));
+                assert_eq!(
+                    (a.pos[j], a.dir[j], a.bin[j]),
+                    (b.pos[j], b.dir[j], b.bin[j])
+                );
+                assert_eq!(bits(a.row(j)), bits(b.row(j)));
+            }
+            assert_eq!(bits(&ea.emitted), bits(&eb.emitted));
+            assert!(eb.ledgers.is_empty(), "its own ledgers are untouched");
+        }
+    }
+
+    #[test]
     fn a_unit_row_is_booked_with_the_bits_of_the_general_sums() {
         // photon rate and emitted row as `photon_rate` and the zipped addition give them
         let scene = scene_from_toml(SCENE);
