@@ -155,7 +155,7 @@ impl PhotonBatch {
     /// zeroed for the caller to fill); the scalar engine reuses its one lane so, instead of
     /// clearing and pushing thirteen columns per photon. Not for hero lanes (`push` them).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn overwrite(
         &mut self,
         i: usize,
