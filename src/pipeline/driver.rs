@@ -173,7 +173,13 @@ impl Claims<'_> {
 /// retired batch, once binned, is the worker's next spare.
 fn work(scene: &Scene, claims: &Claims<'_>, sink: &mut dyn Sink) -> StageCounters {
     let mut c = StageCounters::default();
-    let mut lanes = Lanes::new(scene);
+    // a short run needs fewer batches in flight than FLIGHTS: its staging area (a ledger per
+    // photon of every flight) is then allocated and cleared for those alone
+    let batches = claims
+        .end
+        .saturating_sub(claims.next.load(Ordering::Relaxed));
+    let flights = (batches as usize).clamp(1, super::lanes::FLIGHTS);
+    let mut lanes = Lanes::with_flights(scene, flights);
     let mut spares: Vec<ExitBatch> = Vec::new();
     loop {
         let mut claim = || claims.claim();
