@@ -177,14 +177,7 @@ pub fn hop(batch: &mut PhotonBatch, i: usize, scene: &Scene, ledger: &mut BatchL
         reweight(batch, i, &f[..l], ledger);
         return;
     }
-    let step = if collided { t } else { dist };
-    batch.pos[i] = p + d * step;
-    if collided {
-        batch.fate[i] = Fate::Collided;
-    } else {
-        batch.fate[i] = Fate::AtInterface;
-        batch.hit[i] = hit;
-    }
+    let step = super::transport::move_to_event(batch, i, (p, d), (t, dist), hit);
     if m.grey {
         return;
     }

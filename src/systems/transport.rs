@@ -217,6 +217,25 @@ fn end_flight(
         batch.hit[i] = Hit::Escape;
         return;
     }
+    let step = move_to_event(batch, i, (p, d), (t, dist), hit);
+    if mono || m.grey {
+        return;
+    }
+    reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, step, collided, ledger);
+}
+
+/// Move photon `i` from `p` along `d` by its free path `t` if that ends before the boundary
+/// `hit` at `dist` (it has collided), else to the boundary; returns the step (mm). Shared by
+/// every estimator's flight.
+#[inline(always)]
+pub fn move_to_event(
+    batch: &mut PhotonBatch,
+    i: usize,
+    (p, d): (DVec3, DVec3),
+    (t, dist): (f64, f64),
+    hit: Hit,
+) -> f64 {
+    let collided = t < dist;
     let step = if collided { t } else { dist };
     batch.pos[i] = p + d * step;
     if collided {
@@ -225,10 +244,7 @@ fn end_flight(
         batch.fate[i] = Fate::AtInterface;
         batch.hit[i] = hit;
     }
-    if mono || m.grey {
-        return;
-    }
-    reweight_spectrum(batch, i, &m.mu_t_per_mm, mu_bar, step, collided, ledger);
+    step
 }
 
 /// Polychromatic packet `i` after a flight of `step` mm sampled with `mu_bar`: every bin is
