@@ -12,7 +12,6 @@
 use super::counters::StageCounters;
 use super::trace::{count, step as wavefront_step};
 use crate::config::Estimator;
-use crate::photon::exits::BatchLedger;
 use crate::photon::{ExitBatch, Fate, PhotonBatch};
 use crate::scene::Scene;
 use crate::systems::emit::emit_photon_staged;
@@ -254,7 +253,9 @@ impl<'s> Lanes<'s> {
             // emission overwrites a staged ledger whole: the slot needs no clearing
             let tag0 = r * self.batch_size as usize;
             let tags = tag0..tag0 + f.exits.photons as usize;
-            copy_ledgers(&mut f.exits.ledgers, &self.staging.ledgers[tags]);
+            f.exits
+                .ledgers
+                .extend_from_slice(&self.staging.ledgers[tags]);
             f.exits.order_by_photon();
             if self.emitting == Some(r) {
                 self.emitting = None;
@@ -299,16 +300,6 @@ impl<'s> Lanes<'s> {
             f.exits.heat.records.push(mine);
         }
         s.heat.clear();
-    }
-}
-
-/// Append `staged` to `ledgers` in runs of 16 (2.7 kB): a copy of a whole batch's ledgers
-/// (168 kB) goes to libc's `rep movsb`, no faster on the CPU, and callgrind counts it by
-/// the byte.
-fn copy_ledgers(ledgers: &mut Vec<BatchLedger>, staged: &[BatchLedger]) {
-    ledgers.reserve(staged.len());
-    for run in staged.chunks(16) {
-        ledgers.extend_from_slice(run);
     }
 }
 
