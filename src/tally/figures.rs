@@ -97,24 +97,28 @@ impl FigureGroups {
     }
 
     pub fn add(&mut self, block_id: u64, photons: u64, block_values: &[f64], unit: f64) {
-        self.unit = unit;
-        let g = (block_id % FIGURE_GROUPS as u64) as usize;
-        self.photons[g] += photons;
-        let w = self.figures * COMPONENTS;
-        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(block_values) {
+        let group = self.group_of(block_id, photons, unit);
+        for (a, b) in group.iter_mut().zip(block_values) {
             *a += super::fixed::to_fixed(*b, unit);
         }
     }
 
     /// As `add`, with the block's values already in fixed point of `unit`.
     pub fn add_fixed(&mut self, block_id: u64, photons: u64, block_values: &[i128], unit: f64) {
+        let group = self.group_of(block_id, photons, unit);
+        for (a, b) in group.iter_mut().zip(block_values) {
+            *a += b;
+        }
+    }
+
+    /// The values of block `block_id`'s group, after counting its `photons` there and
+    /// setting the fixed-point `unit`.
+    fn group_of(&mut self, block_id: u64, photons: u64, unit: f64) -> &mut [i128] {
         self.unit = unit;
         let g = (block_id % FIGURE_GROUPS as u64) as usize;
         self.photons[g] += photons;
         let w = self.figures * COMPONENTS;
-        for (a, b) in self.values[g * w..(g + 1) * w].iter_mut().zip(block_values) {
-            *a += b;
-        }
+        &mut self.values[g * w..(g + 1) * w]
     }
 
     fn value(&self, g: usize, f: usize, c: usize) -> f64 {
